@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.16)
+project(parvis VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Data-parallel vision kernels for soccer robots (CPU thread pool + OpenCL)")
+
+# Tests, benchmarks and examples are built by default only when parvis is the top-level project,
+# so that a team embedding it with add_subdirectory or FetchContent builds just the library.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(PARVIS_TOP_LEVEL ON)
+else()
+  set(PARVIS_TOP_LEVEL OFF)
+endif()
+
+option(PARVIS_WITH_OPENCL "Build the OpenCL backend" ON)
+option(PARVIS_BUILD_TESTS "Build the unit tests" ${PARVIS_TOP_LEVEL})
+option(PARVIS_BUILD_BENCHMARKS "Build parvis_bench" ${PARVIS_TOP_LEVEL})
+option(PARVIS_BUILD_EXAMPLES "Build the examples" ${PARVIS_TOP_LEVEL})
+option(PARVIS_INSTALL "Generate the install target" ${PARVIS_TOP_LEVEL})
+set(PARVIS_DATA_DIR "" CACHE PATH "Folder with the real test data (shared/data); empty = no real-data tests")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/src/cmake)
+include(ParvisDependencies)
+
+add_subdirectory(src)
+
+if(PARVIS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PARVIS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(PARVIS_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,33 @@
+#pragma once
+// LUT segmentation kernel (SPEC section 2) on either backend: colour image -> class mask per pixel,
+// or a 0/255 mask of one class. CPU body: parvis/cpu/lut_segment.hpp; OpenCL body:
+// kernels/lut_segment.cl; launcher: src/lut_segment.cpp.
+
+#include "parvis/executor.hpp"
+#include "parvis/lut.hpp"
+
+namespace parvis {
+
+// A Lut uploaded to an executor once, so that per-frame calls move no table bytes.
+class DeviceLut {
+ public:
+  DeviceLut(const Executor& executor, const Lut& lut);
+  const Image& table() const { return table_; }
+  ChannelOrder order() const { return order_; }
+  const LutBits& bits() const { return bits_; }
+  int class_count() const { return class_count_; }
+
+ private:
+  Image table_;
+  ChannelOrder order_;
+  LutBits bits_;
+  int class_count_;
+};
+
+// colour: bgr8, rgb8 or bgrx8 in the table's channel order; class_mask: u8 of the same size.
+void lut_segment(const Executor& executor, const Image& colour, const DeviceLut& lut, const Image& class_mask);
+// mask: u8, 255 where the pixel's colour belongs to class `class_index`, else 0.
+void lut_segment_class(const Executor& executor, const Image& colour, const DeviceLut& lut, int class_index,
+                       const Image& mask);
+
+}  // namespace parvis

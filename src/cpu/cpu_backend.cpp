@@ -1,0 +1,173 @@
+#include "cpu/cpu_backend.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+
+#include "parvis/error.hpp"
+
+namespace parvis::detail {
+namespace {
+
+// One arena per thread count, shared by every executor that asks for it; oneTBB's global worker
+// pool is shared by all arenas, so several executors never run more threads than the hardware has.
+std::shared_ptr<tbb::task_arena> shared_arena(int threads) {
+  static std::mutex mutex;
+  static std::map<int, std::weak_ptr<tbb::task_arena>> arenas;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = arenas[threads];
+  auto arena = slot.lock();
+  if (!arena) {
+    arena = std::make_shared<tbb::task_arena>(threads);
+    slot = arena;
+  }
+  return arena;
+}
+
+class HostStorage final : public Storage {
+ public:
+  HostStorage(const BackendImpl* owner, std::size_t bytes, std::uint8_t* data, bool owned)
+      : Storage(owner, bytes, data), owned_(owned) {}
+  ~HostStorage() override {
+    if (owned_) std::free(host());
+  }
+
+ private:
+  bool owned_;
+};
+
+void copy_rows(const ConstHostView& from, const HostView& to) {
+  const std::size_t bytes = from.row_bytes();
+  for (int y = 0; y < from.height; ++y) std::memcpy(to.row(y), from.row(y), bytes);
+}
+
+}  // namespace
+
+CpuBackend::CpuBackend(int threads) {
+  const int hardware = tbb::this_task_arena::max_concurrency();
+  if (threads < 0) throw_error("Executor::cpu: threads must be >= 0 (0 = all), got " + std::to_string(threads));
+  threads_ = threads == 0 ? hardware : threads;
+  arena_ = shared_arena(threads_);
+  worker_ = std::thread([this] { worker_loop(); });
+}
+
+CpuBackend::~CpuBackend() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_worker_.notify_all();
+  worker_.join();
+}
+
+std::string CpuBackend::description() const {
+  return "cpu (oneTBB, " + std::to_string(threads_) + " threads)";
+}
+
+std::shared_ptr<Storage> CpuBackend::allocate(std::size_t bytes) {
+  // 64-byte alignment keeps rows cache-line aligned and lets SIMD loads stay aligned.
+  const std::size_t rounded = (bytes + 63) / 64 * 64;
+  void* data = std::aligned_alloc(64, rounded == 0 ? 64 : rounded);
+  if (!data) throw_error("Executor::allocate: out of host memory for " + std::to_string(bytes) + " bytes");
+  return std::make_shared<HostStorage>(this, bytes, static_cast<std::uint8_t*>(data), true);
+}
+
+std::shared_ptr<Storage> CpuBackend::wrap(std::uint8_t* data, std::size_t bytes) {
+  return std::make_shared<HostStorage>(this, bytes, data, false);
+}
+
+void CpuBackend::upload(const ConstHostView& source, const Image& destination) {
+  // Earlier kernels may still read the destination; copying after them keeps submission order.
+  finish();
+  copy_rows(source, cpu_view(destination));
+}
+
+void CpuBackend::download(const Image& source, const HostView& destination) {
+  finish();
+  const HostView from = cpu_view(source);
+  if (from.data == destination.data && from.stride == destination.stride) return;
+  copy_rows(as_const(from), destination);
+}
+
+HostView CpuBackend::map(const Image& image, void** token) {
+  finish();
+  *token = nullptr;
+  return cpu_view(image);
+}
+
+void CpuBackend::fill(const Image& image, std::uint8_t value) {
+  const HostView view = cpu_view(image);
+  submit("fill", [view, value] {
+    for (int y = 0; y < view.height; ++y) std::memset(view.row(y), value, view.row_bytes());
+  });
+}
+
+void CpuBackend::submit(const char* stage, std::function<void()> task) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.push_back(Task{stage, std::move(task), profiling_});
+  }
+  wake_worker_.notify_one();
+}
+
+void CpuBackend::worker_loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    wake_worker_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // stopping, and nothing left to run
+    Task task = std::move(queue_.front());
+    queue_.pop_front();
+    busy_ = true;
+    lock.unlock();
+    const auto start = std::chrono::steady_clock::now();
+    std::exception_ptr failure;
+    try {
+      task.run();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    const auto end = std::chrono::steady_clock::now();
+    lock.lock();
+    if (failure && !failure_) failure_ = failure;
+    if (task.timed) timings_.push_back({task.stage, std::chrono::duration<double, std::milli>(end - start).count()});
+    busy_ = false;
+    if (queue_.empty()) wake_waiters_.notify_all();
+  }
+}
+
+void CpuBackend::finish() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  wake_waiters_.wait(lock, [this] { return queue_.empty() && !busy_; });
+  if (failure_) {
+    std::exception_ptr failure = failure_;
+    failure_ = nullptr;
+    std::rethrow_exception(failure);
+  }
+}
+
+void CpuBackend::set_profiling(bool enabled) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  profiling_ = enabled;
+}
+
+std::vector<StageTiming> CpuBackend::take_timings() {
+  finish();
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<StageTiming> out;
+  out.swap(timings_);
+  return out;
+}
+
+CpuBackend& cpu_backend(const Executor& executor) {
+  auto* cpu = dynamic_cast<CpuBackend*>(&executor.impl());
+  if (!cpu) throw_error("internal: executor is not a CPU executor");
+  return *cpu;
+}
+
+HostView cpu_view(const Image& image) {
+  return HostView{image.storage()->host() + image.offset(), image.width(), image.height(), image.stride(),
+                  image.format()};
+}
+
+}  // namespace parvis::detail

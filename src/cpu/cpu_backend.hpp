@@ -1,0 +1,93 @@
+#pragma once
+// The CPU backend: a oneTBB task arena for the data-parallel loops and one submission thread per
+// executor that runs launches in order, so that submitting never blocks the caller.
+
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "backend_impl.hpp"
+
+namespace parvis::detail {
+
+class CpuBackend final : public BackendImpl {
+ public:
+  explicit CpuBackend(int threads);
+  ~CpuBackend() override;
+
+  Backend backend() const override { return Backend::cpu; }
+  std::string description() const override;
+  std::shared_ptr<Storage> allocate(std::size_t bytes) override;
+  std::shared_ptr<Storage> wrap(std::uint8_t* data, std::size_t bytes) override;
+  void upload(const ConstHostView& source, const Image& destination) override;
+  void download(const Image& source, const HostView& destination) override;
+  HostView map(const Image& image, void** token) override;
+  void unmap(const Image&, void*) noexcept override {}
+  void fill(const Image& image, std::uint8_t value) override;
+  void finish() override;
+  void set_profiling(bool enabled) override;
+  std::vector<StageTiming> take_timings() override;
+  void warm_up() override {}
+
+  int threads() const { return threads_; }
+
+  // Queues `task` behind earlier submissions. A task that throws is reported by finish().
+  void submit(const char* stage, std::function<void()> task);
+
+  // Splits [0, rows) into chunks run on the arena: body(first_row, end_row). Call it from a task.
+  template <typename Body>
+  void parallel_rows(int rows, const Body& body) const {
+    const int grain = rows / (threads_ * 8) + 1;
+    arena_->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, rows, grain),
+                        [&](const tbb::blocked_range<int>& r) { body(r.begin(), r.end()); });
+    });
+  }
+
+  // Runs body(chunk, first, end) over `chunks` fixed, equal chunks of [0, count): chunk indices
+  // are stable, so per-chunk partial results can be merged in a fixed order.
+  template <typename Body>
+  void parallel_chunks(int count, int chunks, const Body& body) const {
+    arena_->execute([&] {
+      tbb::parallel_for(0, chunks, [&](int chunk) {
+        const long long first = static_cast<long long>(count) * chunk / chunks;
+        const long long end = static_cast<long long>(count) * (chunk + 1) / chunks;
+        body(chunk, static_cast<int>(first), static_cast<int>(end));
+      });
+    });
+  }
+
+ private:
+  struct Task {
+    const char* stage;
+    std::function<void()> run;
+    bool timed;  // profiling was on when it was submitted
+  };
+  void worker_loop();
+
+  int threads_;
+  std::shared_ptr<tbb::task_arena> arena_;
+  std::mutex mutex_;
+  std::condition_variable wake_worker_;
+  std::condition_variable wake_waiters_;
+  std::deque<Task> queue_;
+  bool busy_ = false;
+  bool stopping_ = false;
+  bool profiling_ = false;
+  std::exception_ptr failure_;
+  std::vector<StageTiming> timings_;
+  std::thread worker_;
+};
+
+CpuBackend& cpu_backend(const Executor& executor);
+// Host pointer to pixel (0, 0) of an image on the CPU backend, as a view.
+HostView cpu_view(const Image& image);
+
+}  // namespace parvis::detail

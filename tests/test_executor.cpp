@@ -1,0 +1,205 @@
+// The executor: backend selection, device images, copies with strides and ROIs, asynchronous
+// order, profiling and the errors it raises.
+#include <cstdlib>
+#include <numeric>
+
+#include <gtest/gtest.h>
+
+#include "backends.hpp"
+#include "parvis/error.hpp"
+#include "parvis/lut_segment.hpp"
+#include "test_images.hpp"
+
+using parvis::Error;
+using parvis::Executor;
+using parvis::PixelFormat;
+using parvis_test::HostImage;
+
+namespace {
+
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no parvis::Error thrown)";
+}
+
+class ExecutorTest : public parvis_test::BackendTest {};
+
+TEST_P(ExecutorTest, UploadDownloadRoundTripWithPaddedStrides) {
+  std::mt19937 rng(1);
+  for (auto format : {PixelFormat::u8, PixelFormat::bgr8, PixelFormat::f32, PixelFormat::xyz_f32}) {
+    HostImage src(37, 11, format, 13 * parvis::element_alignment(format));
+    src.fill_random(rng);
+    HostImage dst(37, 11, format, 7 * parvis::element_alignment(format));
+    const parvis::Image image = ex().upload(src.view());
+    ex().download(image, dst.view());
+    for (int y = 0; y < 11; ++y)
+      ASSERT_EQ(0, std::memcmp(src.row<std::uint8_t>(y), dst.row<std::uint8_t>(y), src.view().row_bytes()))
+          << parvis::to_string(format) << " row " << y;
+    EXPECT_TRUE(dst.guard_intact());
+  }
+}
+
+TEST_P(ExecutorTest, RoiReadsAndWritesOnlyItsWindow) {
+  std::mt19937 rng(2);
+  HostImage whole(20, 10, PixelFormat::u8);
+  whole.fill_random(rng);
+  const parvis::Image image = ex().upload(whole.view());
+  const parvis::Image window = image.roi(3, 2, 5, 4);
+  EXPECT_EQ(window.width(), 5);
+  EXPECT_EQ(window.offset(), 2u * image.stride() + 3u);
+  HostImage zeros(5, 4, PixelFormat::u8);
+  std::memset(zeros.row<std::uint8_t>(0), 0, zeros.stride() * 4);
+  ex().upload(zeros.view(), window);
+  HostImage back(20, 10, PixelFormat::u8);
+  ex().download(image, back.view());
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 20; ++x) {
+      const bool inside = x >= 3 && x < 8 && y >= 2 && y < 6;
+      ASSERT_EQ(back.row<std::uint8_t>(y)[x], inside ? 0 : whole.row<std::uint8_t>(y)[x]) << x << "," << y;
+    }
+  EXPECT_THROW(image.roi(16, 0, 5, 1), Error);
+  EXPECT_THROW(image.roi(-1, 0, 1, 1), Error);
+}
+
+TEST_P(ExecutorTest, WrappedHostMemoryShowsKernelResults) {
+  // A kernel writing into wrapped caller memory; the result must be visible in that memory after
+  // download onto itself (a no-op on the CPU backend, a map/unmap on OpenCL).
+  parvis::Lut lut(parvis::ChannelOrder::bgr, {1, 1, 1});
+  lut.add_class("all");
+  for (std::size_t i = 0; i < lut.cells(); ++i) lut.data()[i] = 1;
+  const parvis::DeviceLut device_lut(ex(), lut);
+  HostImage colour(16, 4, PixelFormat::bgr8);
+  HostImage mask(16, 4, PixelFormat::u8, 3);
+  std::memset(mask.row<std::uint8_t>(0), 0, mask.stride() * 4);
+  const parvis::Image in = ex().wrap(colour.view());
+  const parvis::Image out = ex().wrap(mask.view());
+  parvis::lut_segment_class(ex(), in, device_lut, 0, out);
+  ex().download(out, mask.view());
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 16; ++x) ASSERT_EQ(mask.row<std::uint8_t>(y)[x], 255);
+}
+
+TEST_P(ExecutorTest, MapGivesHostAccessAndFillIsOrdered) {
+  const parvis::Image image = ex().allocate(9, 3, PixelFormat::u8);
+  ex().fill(image, 7);
+  {
+    const parvis::MappedImage mapped = ex().map(image);
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 9; ++x) ASSERT_EQ(mapped.view().row(y)[x], 7);
+    mapped.view().row(1)[4] = 99;
+  }
+  HostImage back(9, 3, PixelFormat::u8);
+  ex().download(image, back.view());
+  EXPECT_EQ(back.row<std::uint8_t>(1)[4], 99);
+  EXPECT_EQ(back.row<std::uint8_t>(2)[8], 7);
+}
+
+TEST_P(ExecutorTest, ProfilingRecordsEveryLaunchByStage) {
+  parvis::Lut lut;
+  lut.add_class("x");
+  const parvis::DeviceLut device_lut(ex(), lut);
+  const parvis::Image colour = ex().allocate(64, 8, PixelFormat::bgr8);
+  const parvis::Image mask = ex().allocate(64, 8, PixelFormat::u8);
+  ex().fill(colour, 0);
+  ex().set_profiling(true);
+  parvis::lut_segment(ex(), colour, device_lut, mask);
+  parvis::lut_segment(ex(), colour, device_lut, mask);
+  const auto timings = ex().take_timings();
+  ex().set_profiling(false);
+  ASSERT_EQ(timings.size(), 2u);
+  for (const auto& t : timings) {
+    EXPECT_EQ(t.stage, "lut_segment");
+    EXPECT_GE(t.milliseconds, 0.0);
+  }
+  EXPECT_TRUE(ex().take_timings().empty());
+}
+
+TEST_P(ExecutorTest, BadArgumentsRaiseErrorsNamingThem) {
+  EXPECT_NE(error_of([&] { ex().allocate(-1, 4, PixelFormat::u8); }).find("size"), std::string::npos);
+  HostImage small(4, 4, PixelFormat::u8);
+  const parvis::Image image = ex().allocate(5, 4, PixelFormat::u8);
+  EXPECT_NE(error_of([&] { ex().upload(small.view(), image); }).find("source"), std::string::npos);
+  parvis::HostView bad = small.view();
+  bad.stride = 3;
+  EXPECT_NE(error_of([&] { ex().upload(bad); }).find("stride"), std::string::npos);
+  bad = small.view();
+  bad.data = nullptr;
+  EXPECT_NE(error_of([&] { ex().wrap(bad); }).find("null"), std::string::npos);
+  HostImage floats(4, 4, PixelFormat::f32);
+  parvis::HostView misaligned = floats.view();
+  misaligned.data += 1;
+  EXPECT_NE(error_of([&] { ex().upload(parvis::as_const(misaligned)); }).find("aligned"), std::string::npos);
+  EXPECT_NE(error_of([&] { ex().download(image, floats.view()); }).find("must be f32"), std::string::npos);
+  const parvis::Image other = Executor::cpu(1).allocate(5, 4, PixelFormat::u8);
+  EXPECT_NE(error_of([&] { ex().fill(other, 0); }).find("another executor"), std::string::npos);
+  EXPECT_NE(error_of([&] { ex().fill(parvis::Image(), 0); }).find("empty Image"), std::string::npos);
+}
+
+PARVIS_INSTANTIATE_BACKENDS(ExecutorTest);
+
+TEST(ExecutorSelection, SpecsChooseTheBackend) {
+  EXPECT_EQ(Executor("cpu").backend(), parvis::Backend::cpu);
+  EXPECT_NE(Executor("cpu:1").description().find("1 threads"), std::string::npos);
+  EXPECT_NE(error_of([] { Executor("gpu-please"); }).find("spec 'gpu-please'"), std::string::npos);
+  EXPECT_NE(error_of([] { Executor("cpu:-3"); }).find("thread count"), std::string::npos);
+  EXPECT_NE(error_of([] { Executor("cpu:many"); }).find("thread count"), std::string::npos);
+  const Executor automatic("auto");
+  if (automatic.backend() == parvis::Backend::cpu) {
+    EXPECT_NE(automatic.description().find("auto fell back"), std::string::npos);
+  }
+}
+
+TEST(ExecutorSelection, CpuExecutorsShareThreadsAndRunInOrder) {
+  // Two executors on one arena, each submitting many dependent launches: results stay exact.
+  const Executor a = Executor::cpu(2), b = Executor::cpu(2);
+  parvis::Lut lut(parvis::ChannelOrder::bgr, {2, 2, 2});
+  lut.add_class("c");
+  for (std::size_t i = 0; i < lut.cells(); ++i) lut.data()[i] = static_cast<std::uint8_t>(i & 1);
+  for (const Executor* e : {&a, &b}) {
+    const parvis::DeviceLut device_lut(*e, lut);
+    const parvis::Image colour = e->allocate(100, 50, PixelFormat::bgr8);
+    const parvis::Image mask = e->allocate(100, 50, PixelFormat::u8);
+    for (int i = 0; i < 50; ++i) {
+      e->fill(colour, static_cast<std::uint8_t>(i * 64));
+      parvis::lut_segment(*e, colour, device_lut, mask);
+    }
+    HostImage back(100, 50, PixelFormat::u8);
+    e->download(mask, back.view());
+    // The last fill is 49*64 mod 256 = 64: every channel in cell 1 -> index 0b010101 = 21, odd.
+    EXPECT_EQ(back.row<std::uint8_t>(49)[99], 1);
+  }
+}
+
+#ifdef PARVIS_WITH_OPENCL
+TEST(ExecutorSelection, OpenClDevicesByIndexTypeAndName) {
+  const auto devices = Executor::opencl_devices();
+  ASSERT_FALSE(devices.empty()) << "no OpenCL device: the OpenCL tests cannot run (install pocl-opencl-icd)";
+  EXPECT_EQ(Executor("opencl:0").backend(), parvis::Backend::opencl);
+  EXPECT_EQ(Executor::opencl("cpu").backend(), parvis::Backend::opencl);
+  EXPECT_NE(Executor::opencl("Portable").description().find("Portable"), std::string::npos);
+  EXPECT_NE(error_of([] { Executor::opencl("99"); }).find("out of range"), std::string::npos);
+  EXPECT_NE(error_of([] { Executor::opencl("no-such-device-xyz"); }).find("devices:"), std::string::npos);
+  ::setenv("PARVIS_OPENCL_DEVICE", "no-such-device-xyz", 1);
+  EXPECT_NE(error_of([] { Executor::opencl(); }).find("no-such-device-xyz"), std::string::npos);
+  ::setenv("PARVIS_OPENCL_DEVICE", "0", 1);
+  EXPECT_EQ(Executor("auto").backend(), parvis::Backend::opencl);
+  ::unsetenv("PARVIS_OPENCL_DEVICE");
+}
+
+TEST(ExecutorSelection, WarmUpBuildsEveryProgram) {
+  const Executor e = Executor::opencl();
+  EXPECT_NO_THROW(e.warm_up());
+}
+#else
+TEST(ExecutorSelection, OpenClIsReportedAsMissing) {
+  EXPECT_FALSE(Executor::opencl_available_in_build());
+  EXPECT_NE(error_of([] { Executor::opencl(); }).find("PARVIS_WITH_OPENCL=OFF"), std::string::npos);
+}
+#endif
+
+}  // namespace
