@@ -1,14 +1,6 @@
-add_library(parvis
-  error.cpp
-  image.cpp
-  executor.cpp
-  cpu/cpu_backend.cpp
-  crc32.cpp
-  lut.cpp
-  lut_io.cpp
-  bitbots_lut.cpp
-  lut_segment.cpp
-)
+# Every kernel adds its launcher as src/<kernel>.cpp; the glob keeps this list from being a merge point.
+file(GLOB PARVIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cpu/*.cpp)
+add_library(parvis ${PARVIS_SOURCES})
 add_library(parvis::parvis ALIAS parvis)
 
 if(PARVIS_WITH_OPENCL)

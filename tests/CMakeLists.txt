@@ -1,11 +1,8 @@
 # Unit tests: one GTest binary, every suite parameterised over the backends this build has, so
 # that the test list reads <Suite>.<test>/cpu and <Suite>.<test>/opencl.
-add_executable(parvis_tests
-  backends.cpp
-  test_executor.cpp
-  test_lut.cpp
-  test_lut_segment.cpp
-)
+file(GLOB PARVIS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM PARVIS_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_opencl_runtime.cpp)
+add_executable(parvis_tests backends.cpp ${PARVIS_TEST_SOURCES})
 target_link_libraries(parvis_tests PRIVATE parvis::parvis GTest::gtest GTest::gtest_main parvis_warnings)
 target_include_directories(parvis_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/oracles)
 if(PARVIS_WITH_OPENCL)
