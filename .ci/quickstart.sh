@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The README's Quick start. Installs whatever Debian/Ubuntu packages are missing, builds, then
+#   demo: runs the detection demo on its built-in scene (pictures go to $PARVIS_OUT, default .)
+#   test: runs the whole test suite, builds a downstream project against the installed package and
+#         as a subdirectory, and checks that the benchmarks build and start.
+set -euo pipefail
+mode="${1:-}"
+case "$mode" in demo | test) ;; *) echo "usage: bash .ci/quickstart.sh demo|test" >&2; exit 2 ;; esac
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+packages=(cmake make g++ pkg-config libopencv-dev libeigen3-dev libtbb-dev ocl-icd-opencl-dev
+  opencl-c-headers opencl-clhpp-headers pocl-opencl-icd libgtest-dev libbenchmark-dev nlohmann-json3-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "quickstart: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs="$(nproc)"
+data_option=()
+# The real test data sits beside the checkout as ../shared/data when it is there.
+[ -d "$root/../shared/data" ] && data_option=("-DPARVIS_DATA_DIR=$(cd "$root/../shared/data" && pwd)")
+build="$root/build"
+mkdir -p "$build"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "${data_option[@]}" > "$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log"; exit 1; }
+cmake --build "$build" -j "$jobs"
+
+if [ "$mode" = demo ]; then
+  "$build/examples/parvis_demo" --backend "${PARVIS_BACKEND:-auto}" --out "${PARVIS_OUT:-.}"
+  exit 0
+fi
+
+# OpenCL tests run on PoCL and must not be skipped: no device is a failure, said plainly.
+if ! "$build/tests/parvis_tests" --gtest_filter='ExecutorSelection.OpenClDevicesByIndexTypeAndName' > /dev/null 2>&1; then
+  echo "quickstart: no usable OpenCL device (PoCL missing?): the OpenCL tests will fail" >&2
+fi
+(cd "$build" && ctest --output-on-failure -j "$jobs")
+
+echo "quickstart: downstream project against the installed package"
+prefix="$build/install"
+cmake --install "$build" --prefix "$prefix" > /dev/null
+cmake -S "$root/tests/downstream" -B "$build/downstream-installed" -DCMAKE_PREFIX_PATH="$prefix" > /dev/null
+cmake --build "$build/downstream-installed" -j "$jobs" > /dev/null
+"$build/downstream-installed/downstream"
+echo "quickstart: downstream project with parvis as a subdirectory"
+cmake -S "$root/tests/downstream" -B "$build/downstream-subdir" -DPARVIS_SOURCE_DIR="$root" > /dev/null
+cmake --build "$build/downstream-subdir" -j "$jobs" > /dev/null
+"$build/downstream-subdir/downstream"
+
+echo "quickstart: benchmarks start"
+PARVIS_BENCH_BACKENDS=cpu "$build/bench/parvis_bench" --benchmark_filter='lut_segment/cpu/512x424' --benchmark_min_time=0.01 > /dev/null
+echo "quickstart: all tests passed"
