@@ -2,6 +2,8 @@
 // or kernels/lut_segment.cl.
 #include "parvis/lut_segment.hpp"
 
+#include <vector>
+
 #include "backend_impl.hpp"
 #include "cpu/cpu_backend.hpp"
 #include "parvis/cpu/lut_segment.hpp"
@@ -16,7 +18,10 @@ using detail::require;
 
 DeviceLut::DeviceLut(const Executor& executor, const Lut& lut)
     : order_(lut.order()), bits_(lut.bits()), class_count_(static_cast<int>(lut.class_names().size())) {
-  const ConstHostView host{lut.data(), static_cast<int>(lut.cells()), 1, lut.cells(), PixelFormat::u8};
+  // Three zero bytes after the table let the CPU's gather read four bytes at the last cell.
+  std::vector<std::uint8_t> padded(lut.data(), lut.data() + lut.cells());
+  padded.resize(lut.cells() + 4, 0);
+  const ConstHostView host{padded.data(), static_cast<int>(padded.size()), 1, padded.size(), PixelFormat::u8};
   table_ = executor.upload(host);
 }
 
