@@ -9,6 +9,7 @@ if(PARVIS_WITH_OPENCL)
     opencl/cl_status.cpp
     opencl/device_selection.cpp
     opencl/embedded_kernels.cpp
+    opencl/fault_injection.cpp
     opencl/opencl_backend.cpp
     ${PARVIS_EMBEDDED_KERNELS_CPP})
   target_compile_definitions(parvis PRIVATE PARVIS_WITH_OPENCL)

@@ -1,13 +1,15 @@
 # Unit tests: one GTest binary, every suite parameterised over the backends this build has, so
 # that the test list reads <Suite>.<test>/cpu and <Suite>.<test>/opencl.
 file(GLOB PARVIS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-list(REMOVE_ITEM PARVIS_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_opencl_runtime.cpp)
+# test_opencl_*.cpp are white-box tests of the OpenCL glue, built only with OpenCL.
+file(GLOB PARVIS_OPENCL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_opencl_*.cpp)
+list(REMOVE_ITEM PARVIS_TEST_SOURCES ${PARVIS_OPENCL_TEST_SOURCES})
 add_executable(parvis_tests backends.cpp ${PARVIS_TEST_SOURCES})
 target_link_libraries(parvis_tests PRIVATE parvis::parvis GTest::gtest GTest::gtest_main parvis_warnings)
 target_include_directories(parvis_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/oracles)
 if(PARVIS_WITH_OPENCL)
   # White-box tests of the OpenCL glue read the private headers of src/.
-  target_sources(parvis_tests PRIVATE test_opencl_runtime.cpp)
+  target_sources(parvis_tests PRIVATE ${PARVIS_OPENCL_TEST_SOURCES})
   target_include_directories(parvis_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(parvis_tests PRIVATE OpenCL::OpenCL)
   target_compile_definitions(parvis_tests PRIVATE PARVIS_WITH_OPENCL)
@@ -21,3 +23,16 @@ endif()
 
 include(GoogleTest)
 gtest_discover_tests(parvis_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# The oracles' own hand-worked checks: a wrong oracle would make every comparison meaningless.
+add_executable(parvis_oracle_selftest oracles/oracle_selftest.cpp)
+target_link_libraries(parvis_oracle_selftest PRIVATE parvis_warnings)
+add_test(NAME OracleSelfTest COMMAND parvis_oracle_selftest)
+add_executable(parvis_registration_oracle_selftest oracles/registration_oracle_selftest.cpp)
+target_link_libraries(parvis_registration_oracle_selftest PRIVATE parvis_warnings)
+target_compile_options(parvis_oracle_selftest PRIVATE -ffp-contract=off)
+target_compile_options(parvis_registration_oracle_selftest PRIVATE -ffp-contract=off)
+if(PARVIS_DATA_DIR)
+  add_test(NAME RegistrationOracleSelfTest
+           COMMAND parvis_registration_oracle_selftest ${PARVIS_DATA_DIR}/kinect2_params/kinect_v2_device_a.txt)
+endif()

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "opencl/fault_injection.hpp"
 #include "opencl/opencl_backend.hpp"
 #include "parvis/error.hpp"
 
@@ -36,6 +37,7 @@ std::vector<Candidate> all_devices() {
   std::vector<Candidate> found;
   std::vector<cl::Platform> platforms;
   try {
+    check_opencl_fault("clGetPlatformIDs");
     cl::Platform::get(&platforms);
   } catch (const cl::Error& error) {
     if (error.err() == -1001 /* CL_PLATFORM_NOT_FOUND_KHR */) return found;
@@ -44,6 +46,7 @@ std::vector<Candidate> all_devices() {
   for (const auto& platform : platforms) {
     std::vector<cl::Device> devices;
     try {
+      check_opencl_fault("clGetDeviceIDs");
       platform.getDevices(CL_DEVICE_TYPE_ALL, &devices);
     } catch (const cl::Error& error) {
       if (error.err() == CL_DEVICE_NOT_FOUND) continue;

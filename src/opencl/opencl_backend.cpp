@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "opencl/embedded_kernels.hpp"
+#include "opencl/fault_injection.hpp"
 #include "parvis/error.hpp"
 
 namespace parvis::detail {
@@ -17,7 +18,9 @@ constexpr const char* common_source = "parvis_common";
 OpenClBackend::OpenClBackend(const std::string& selector) {
   std::tie(platform_, device_) = select_opencl_device(selector);
   try {
+    check_opencl_fault("clCreateContext");
     context_ = cl::Context(device_);
+    check_opencl_fault("clCreateCommandQueue");
     queue_ = cl::CommandQueue(context_, device_, CL_QUEUE_PROFILING_ENABLE);
     host_unified_memory_ = device_.getInfo<CL_DEVICE_HOST_UNIFIED_MEMORY>() == CL_TRUE;
   } catch (const cl::Error& error) {
@@ -44,6 +47,7 @@ std::shared_ptr<Storage> OpenClBackend::allocate(std::size_t bytes) {
     // Host-accessible allocation lets map() hand out pointers without a copy on CPU and
     // integrated-GPU devices.
     const cl_mem_flags flags = CL_MEM_READ_WRITE | (host_unified_memory_ ? CL_MEM_ALLOC_HOST_PTR : 0);
+    check_opencl_fault("clCreateBuffer");
     cl::Buffer buffer(context_, flags, bytes == 0 ? 1 : bytes);
     return std::make_shared<OpenClStorage>(this, bytes, std::move(buffer), nullptr);
   } catch (const cl::Error& error) {
@@ -53,6 +57,7 @@ std::shared_ptr<Storage> OpenClBackend::allocate(std::size_t bytes) {
 
 std::shared_ptr<Storage> OpenClBackend::wrap(std::uint8_t* data, std::size_t bytes) {
   try {
+    check_opencl_fault("clCreateBuffer");
     cl::Buffer buffer(context_, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR, bytes == 0 ? 1 : bytes, data);
     return std::make_shared<OpenClStorage>(this, bytes, std::move(buffer), data);
   } catch (const cl::Error& error) {
@@ -70,6 +75,7 @@ std::array<std::size_t, 3> rect_origin(const Image& image) {
 void OpenClBackend::upload(const ConstHostView& source, const Image& destination) {
   try {
     const auto origin = rect_origin(destination);
+    check_opencl_fault("clEnqueueWriteBufferRect");
     queue_.enqueueWriteBufferRect(cl_buffer(destination), CL_TRUE, origin, {0, 0, 0},
                                   {destination.row_bytes(), static_cast<std::size_t>(destination.height()), 1},
                                   destination.stride(), 0, source.stride, 0, source.data);
@@ -90,6 +96,7 @@ void OpenClBackend::download(const Image& source, const HostView& destination) {
       return;
     }
     const auto origin = rect_origin(source);
+    check_opencl_fault("clEnqueueReadBufferRect");
     queue_.enqueueReadBufferRect(storage->buffer, CL_TRUE, origin, {0, 0, 0},
                                  {source.row_bytes(), static_cast<std::size_t>(source.height()), 1}, source.stride(), 0,
                                  destination.stride, 0, destination.data);
@@ -101,6 +108,7 @@ void OpenClBackend::download(const Image& source, const HostView& destination) {
 HostView OpenClBackend::map(const Image& image, void** token) {
   try {
     const std::size_t span = image.height() == 0 ? 0 : (image.height() - 1) * image.stride() + image.row_bytes();
+    check_opencl_fault("clEnqueueMapBuffer");
     void* base = queue_.enqueueMapBuffer(cl_buffer(image), CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, image.offset(),
                                          span == 0 ? 1 : span);
     *token = base;
@@ -121,6 +129,7 @@ void OpenClBackend::unmap(const Image& image, void* token) noexcept {
 
 void OpenClBackend::fill(const Image& image, std::uint8_t value) {
   try {
+    check_opencl_fault("clEnqueueFillBuffer");
     if (image.stride() == image.row_bytes()) {
       queue_.enqueueFillBuffer(cl_buffer(image), value, image.offset(), image.row_bytes() * image.height());
     } else {
@@ -134,6 +143,7 @@ void OpenClBackend::fill(const Image& image, std::uint8_t value) {
 
 void OpenClBackend::finish() {
   try {
+    check_opencl_fault("clFinish");
     queue_.finish();
   } catch (const cl::Error& error) {
     throw_cl_error(error, "waiting for the queue");
@@ -185,12 +195,14 @@ cl::Program OpenClBackend::build_program(const std::string& label, const std::st
                                          const std::string& options) {
   cl::Program program;
   try {
+    check_opencl_fault("clCreateProgramWithSource");
     program = cl::Program(context_, text);
   } catch (const cl::Error& error) {
     throw_cl_error(error, "creating program " + label);
   }
   const std::string build_options = "-cl-std=CL1.2 " + options;
   try {
+    check_opencl_fault("clBuildProgram");
     program.build(std::vector<cl::Device>{device_}, build_options.c_str());
   } catch (const cl::Error& error) {
     std::string log;
@@ -215,12 +227,15 @@ void OpenClBackend::warm_up() {
 cl::Kernel& OpenClBackend::kernel_locked(const char* source_name, const std::string& options, const char* kernel_name) {
   std::string key = std::string(source_name) + '\n' + options + '\n' + kernel_name;
   if (auto found = kernels_.find(key); found != kernels_.end()) return found->second;
-  cl::Kernel kernel(program(source_name, options), kernel_name);
+  cl::Program built = program(source_name, options);
+  check_opencl_fault("clCreateKernel");
+  cl::Kernel kernel(built, kernel_name);
   return kernels_.emplace(std::move(key), std::move(kernel)).first->second;
 }
 
 void OpenClBackend::enqueue_locked(const char* stage, cl::Kernel& kernel, const cl::NDRange& global,
                                    const cl::NDRange& local) {
+  check_opencl_fault("clEnqueueNDRangeKernel");
   if (profiling_) {
     cl::Event event;
     queue_.enqueueNDRangeKernel(kernel, cl::NullRange, global, local, nullptr, &event);

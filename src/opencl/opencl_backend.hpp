@@ -11,6 +11,7 @@
 
 #include "backend_impl.hpp"
 #include "opencl/cl.hpp"
+#include "opencl/fault_injection.hpp"
 
 namespace parvis::detail {
 
@@ -58,6 +59,7 @@ class OpenClBackend final : public BackendImpl {
     try {
       cl::Kernel& kernel = kernel_locked(source_name, options, kernel_name);
       cl_uint index = 0;
+      check_opencl_fault("clSetKernelArg");
       (kernel.setArg(index++, args), ...);
       enqueue_locked(stage, kernel, global, local);
     } catch (const cl::Error& error) {
