@@ -1,0 +1,16 @@
+#pragma once
+// Class selection: a class mask (a LUT's output, one bit per class) -> a 0/255 binary mask of the
+// pixels that have any of the chosen classes. The ball pipeline uses it between the fused
+// registration + segmentation pass and morphology. CPU body: parvis/cpu/select_classes.hpp; OpenCL
+// body: kernels/select_classes.cl; launcher: src/select_classes.cpp.
+
+#include <cstdint>
+
+#include "parvis/executor.hpp"
+
+namespace parvis {
+
+// class_mask, mask: u8 of the same size; bits: the classes to keep (bit k = class k), not 0.
+void select_classes(const Executor& executor, const Image& class_mask, std::uint8_t bits, const Image& mask);
+
+}  // namespace parvis
