@@ -1,0 +1,39 @@
+#pragma once
+// The simulated RGB-D camera rig: a depth camera and a colour camera, each a pinhole with
+// Brown-Conrady distortion, and the rigid transform colour <- depth. Field names follow SPEC 1b so
+// that a rig converts field by field into the library's camera model.
+
+namespace parvis::sim {
+
+struct PinholeCamera {
+  int width = 0, height = 0;
+  float fx = 0, fy = 0, cx = 0, cy = 0;
+  float k1 = 0, k2 = 0, k3 = 0, p1 = 0, p2 = 0;
+};
+
+struct Rig {
+  PinholeCamera depth, colour;
+  float R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major, colour <- depth
+  float t[3] = {-52, 0, 0};                  // mm, colour <- depth
+  // Images in the Kinect v2's native orientation (libfreenect2): mirrored left-right with respect
+  // to the scene. Intrinsics and R, t then describe the mirrored images, as the factory model does.
+  bool mirrored = false;
+
+  // 512x424 depth (fx = fy = 365.5, small Kinect-like distortion), 1920x1080 distortion-free colour
+  // (fx = fy = 1081.37), 52 mm baseline, not mirrored.
+  static Rig generic();
+  // The pinhole rig that best reproduces the Kinect v2 factory model (SPEC 1a) of the compiled-in
+  // device parameters (data/kinect2_params/kinect_v2_device_a.txt): the IR camera's intrinsics and
+  // distortion for depth, and a colour camera and baseline fitted by least squares to the factory
+  // depth -> colour mapping, mirrored like the device's images. docs/simulator.md gives the residual.
+  static Rig kinect_v2();
+};
+
+// SPEC 1a step 1 in normalised coordinates: (u, v) undistorted -> (xd, yd) distorted, both
+// normalised (divide pixel offsets by f).
+void distort_normalised(const PinholeCamera& camera, float u, float v, float& xd, float& yd);
+// The inverse, by Newton iterations on the forward model; exact to about 1e-7 for Kinect-sized
+// distortion inside the image.
+void undistort_normalised(const PinholeCamera& camera, float xd, float yd, float& u, float& v);
+
+}  // namespace parvis::sim
