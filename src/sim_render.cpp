@@ -2,6 +2,7 @@
 // error model (docs/simulator.md, docs/sim-noise.md).
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -42,6 +43,39 @@ std::vector<float> ray_table(const PinholeCamera& c) {
     }
   }
   return table;
+}
+
+bool finite3(const Eigen::Vector3f& v) {
+  return v.allFinite();
+}
+
+// What the ray caster needs of a scene built in code (files are checked when read).
+void require_scene(const Scene& scene) {
+  const char* fn = "sim::Renderer::render";
+  const Observer& o = scene.observer;
+  const CameraMount& m = scene.mount;
+  parvis::detail::require(std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.heading), fn, "scene.observer",
+                          "must be finite");
+  parvis::detail::require(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.height) && std::isfinite(m.yaw) &&
+                              std::isfinite(m.pitch) && std::isfinite(m.roll),
+                          fn, "scene.mount", "must be finite");
+  const Field& f = scene.field;
+  for (float v : {f.length, f.width, f.border, f.line_width, f.centre_circle_radius, f.penalty_area_depth,
+                  f.penalty_area_width, f.goal_area_depth, f.goal_area_width})
+    parvis::detail::require(std::isfinite(v) && v >= 0, fn, "scene.field", "dimensions must be finite and >= 0");
+  parvis::detail::require(finite3(scene.light.direction) && std::isfinite(scene.light.ambient), fn, "scene.light",
+                          "must be finite");
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& ob = scene.objects[i];
+    const std::string name = "scene.objects[" + std::to_string(i) + "]";
+    parvis::detail::require(finite3(ob.centre) && std::isfinite(ob.yaw) && std::isfinite(ob.reflectivity), fn,
+                            name.c_str(), "needs a finite centre, yaw and reflectivity");
+    parvis::detail::require(finite3(ob.size) && ob.size.minCoeff() > 0, fn, name.c_str(),
+                            "needs a finite, positive size");
+    parvis::detail::require(ob.reflectivity <= 1, fn, name.c_str(),
+                            "reflectivity must be <= 1 (negative = from colour)");
+  }
+  parvis::detail::require(scene.objects.size() < 1000000, fn, "scene.objects", "has too many objects");
 }
 
 std::uint8_t to_byte(double v) {
@@ -117,6 +151,7 @@ void Renderer::render(const Scene& scene, std::uint64_t frame_index, Frame& out)
   const Impl& im = *impl_;
   const PinholeCamera& dc = im.rig.depth;
   const PinholeCamera& cc = im.rig.colour;
+  require_scene(scene);
   detail::PreparedScene prepared;
   detail::prepare(scene, prepared);
 

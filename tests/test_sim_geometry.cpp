@@ -409,6 +409,20 @@ TEST(SimRenderer, RejectsBadRigsAndModels) {
   n = NoiseModel{};
   n.max_range = 100;
   EXPECT_THROW(Renderer(Rig::generic(), n), parvis::Error);
+  // Scenes built in code are checked too.
+  const Renderer renderer(Rig::generic(), NoiseModel{}, RenderSettings{1, false, 1});
+  Scene s = default_scene();
+  s.objects[3].size.y() = 0;
+  EXPECT_THROW(renderer.render(s), parvis::Error);
+  s = default_scene();
+  s.objects[0].centre.x() = NAN;
+  EXPECT_THROW(renderer.render(s), parvis::Error);
+  s = default_scene();
+  s.mount.pitch = INFINITY;
+  EXPECT_THROW(renderer.render(s), parvis::Error);
+  s = default_scene();
+  s.objects.clear();
+  EXPECT_NO_THROW(renderer.render(s));
   try {
     rig = Rig::generic();
     rig.depth.fy = -1;
