@@ -1,0 +1,34 @@
+// The SPEC 0 helper that turns a camera mounting (position, yaw, pitch, roll) into robot <- camera.
+#include "parvis/pose.hpp"
+
+#include <cmath>
+
+#include "parvis/error.hpp"
+
+namespace parvis {
+
+Eigen::Isometry3f robot_from_camera(float x, float y, float height, float yaw, float pitch, float roll) {
+  const char* fn = "robot_from_camera";
+  const std::pair<const char*, float> arguments[] = {{"x", x},     {"y", y},         {"height", height},
+                                                     {"yaw", yaw}, {"pitch", pitch}, {"roll", roll}};
+  for (const auto& [name, value] : arguments)
+    detail::require(std::isfinite(value), fn, name, "must be finite, got " + std::to_string(value));
+
+  // Columns: where the camera's X, Y and Z axes point in the robot frame with zero angles.
+  Eigen::Matrix3f optical_to_robot;
+  optical_to_robot << 0, 0, 1,  //
+      -1, 0, 0,                 //
+      0, -1, 0;
+  // A positive rotation about the robot's left (y) axis tips the forward axis down: pitch > 0 looks down.
+  const Eigen::Matrix3f rotation =
+      (Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()) * Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitY()) *
+       Eigen::AngleAxisf(roll, Eigen::Vector3f::UnitX()))
+          .toRotationMatrix() *
+      optical_to_robot;
+  Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+  pose.linear() = rotation;
+  pose.translation() = Eigen::Vector3f(x, y, height);
+  return pose;
+}
+
+}  // namespace parvis
