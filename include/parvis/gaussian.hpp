@@ -1,0 +1,55 @@
+#pragma once
+// Separable Gaussian filtering (SPEC section 8) and a threshold to a binary mask, on either backend.
+// General image kernels: the obstacle pipeline runs them on the 0 / 1 object map of the ground grid,
+// but any u8 or f32 image of any size, stride or ROI works (camera images included).
+// CPU body: parvis/cpu/gaussian.hpp; OpenCL body: kernels/gaussian.cl; launcher: src/gaussian.cpp.
+
+#include <memory>
+#include <vector>
+
+#include "parvis/executor.hpp"
+
+namespace parvis {
+
+// The paper's sigmas on the ground grid, in cells: 2 laterally (along a grid row, the image x axis),
+// 1 forward (along a grid column, the image y axis), and the default threshold that keeps a 10 cm
+// post (peak about 0.15) but drops an isolated cell (peak about 0.08); see docs/obstacle-kernels.md.
+inline constexpr double obstacle_sigma_x = 2.0;
+inline constexpr double obstacle_sigma_y = 1.0;
+inline constexpr float obstacle_threshold = 0.12f;
+
+// Largest radius accepted (sigma up to about 341): beyond it the weights would not be a filter
+// anyone runs per frame, and their size would be unbounded.
+inline constexpr int max_gaussian_radius = 1024;
+
+// radius = ceil(3 sigma) in double; w_i = exp(-i^2 / (2 sigma^2)) for i = -radius..radius, normalised
+// in double, stored as float. sigma 0 gives {1}. Negative, non-finite or too large: parvis::Error.
+std::vector<float> gaussian_weights(double sigma);
+
+// Owns the weights and the intermediate image (allocated on the first run at a size, then reused).
+class GaussianPlan {
+ public:
+  GaussianPlan(double sigma_x, double sigma_y);
+
+  // in: u8 or f32, read at face value; out: f32 of the same size (may be `in` itself when f32).
+  // Rows first (sigma_x), then columns (sigma_y); pixels outside the image count as 0.
+  void run(const Executor& executor, const Image& in, const Image& out);
+
+  const std::vector<float>& weights_x() const { return *weights_x_; }
+  const std::vector<float>& weights_y() const { return *weights_y_; }
+
+ private:
+  // Shared with the queued CPU tasks, so a frame copies no weights and the plan may die first.
+  std::shared_ptr<const std::vector<float>> weights_x_, weights_y_;
+  const void* owner_ = nullptr;
+  Image intermediate_;
+  Image device_weights_x_, device_weights_y_;  // OpenCL only
+};
+
+// One-off convenience: builds a plan per call (allocates), so per-frame code keeps a GaussianPlan.
+void gaussian_filter(const Executor& executor, const Image& in, const Image& out, double sigma_x, double sigma_y);
+
+// out (u8) = 255 where in (f32) >= value, else 0 (a NaN pixel is 0). value must be finite.
+void threshold(const Executor& executor, const Image& in, const Image& out, float value);
+
+}  // namespace parvis

@@ -1,0 +1,143 @@
+// Launcher of the separable Gaussian and the threshold: validates once, then runs the CPU bodies
+// (parvis/cpu/gaussian.hpp) or kernels/gaussian.cl; GaussianPlan owns the intermediate image.
+#include "parvis/gaussian.hpp"
+
+#include <cmath>
+
+#include "backend_impl.hpp"
+#include "cpu/cpu_backend.hpp"
+#include "image_overlap.hpp"
+#include "parvis/cpu/gaussian.hpp"
+#include "parvis/error.hpp"
+#ifdef PARVIS_WITH_OPENCL
+#include "opencl/opencl_backend.hpp"
+#endif
+
+namespace parvis {
+
+using detail::require;
+
+std::vector<float> gaussian_weights(double sigma) {
+  const char* fn = "gaussian_weights";
+  require(std::isfinite(sigma) && sigma >= 0.0, fn, "sigma", "must be finite and >= 0, got " + std::to_string(sigma));
+  if (sigma == 0.0) return {1.0f};
+  const double radius_d = std::ceil(3.0 * sigma);
+  require(radius_d <= max_gaussian_radius, fn, "sigma",
+          "gives radius " + std::to_string(radius_d) + ", more than " + std::to_string(max_gaussian_radius));
+  const int radius = static_cast<int>(radius_d);
+  std::vector<double> w(static_cast<std::size_t>(2 * radius + 1));
+  double sum = 0.0;
+  for (int i = -radius; i <= radius; ++i) {
+    const double v = std::exp(-static_cast<double>(i) * i / (2.0 * sigma * sigma));
+    w[static_cast<std::size_t>(i + radius)] = v;
+    sum += v;
+  }
+  std::vector<float> out(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) out[i] = static_cast<float>(w[i] / sum);
+  return out;
+}
+
+GaussianPlan::GaussianPlan(double sigma_x, double sigma_y)
+    : weights_x_(std::make_shared<const std::vector<float>>(gaussian_weights(sigma_x))),
+      weights_y_(std::make_shared<const std::vector<float>>(gaussian_weights(sigma_y))) {}
+
+void GaussianPlan::run(const Executor& executor, const Image& in, const Image& out) {
+  const char* fn = "GaussianPlan::run";
+  auto& backend = executor.impl();
+  detail::require_image_on(backend, in, fn, "in");
+  require(in.format() == PixelFormat::u8 || in.format() == PixelFormat::f32, fn, "in",
+          std::string("must be u8 or f32, got ") + to_string(in.format()));
+  detail::require_image(backend, out, PixelFormat::f32, fn, "out");
+  detail::require_same_size(in, out, fn, "in", "out");
+  // Overlap is fine when out is in itself: the rows pass reads `in` completely before the columns
+  // pass writes `out`. A partial overlap would still mix the two.
+  require(!detail::images_overlap(in, out) ||
+              (in.offset() == out.offset() && in.stride() == out.stride() && in.format() == out.format()),
+          fn, "out", "partly overlaps in");
+  if (in.empty()) return;
+  const bool fresh = owner_ != &backend || intermediate_.width() != in.width() || intermediate_.height() != in.height();
+  if (fresh) {
+    intermediate_ = executor.allocate(in.width(), in.height(), PixelFormat::f32);
+#ifdef PARVIS_WITH_OPENCL
+    if (executor.backend() == Backend::opencl) {
+      auto upload = [&](const std::vector<float>& w) {
+        return executor.upload({reinterpret_cast<const std::uint8_t*>(w.data()), static_cast<int>(w.size()), 1,
+                                w.size() * sizeof(float), PixelFormat::f32});
+      };
+      device_weights_x_ = upload(*weights_x_);
+      device_weights_y_ = upload(*weights_y_);
+    }
+#endif
+    owner_ = &backend;
+  }
+  const int rx = static_cast<int>(weights_x_->size() / 2);
+  const int ry = static_cast<int>(weights_y_->size() / 2);
+  const bool input_u8 = in.format() == PixelFormat::u8;
+
+  if (executor.backend() == Backend::cpu) {
+    auto& cpu = detail::cpu_backend(executor);
+    const ConstHostView src = as_const(detail::cpu_view(in));
+    const HostView mid = detail::cpu_view(intermediate_);
+    const HostView dst = detail::cpu_view(out);
+    cpu.submit("gaussian", [&cpu, src, mid, dst, rx, ry, input_u8, wx = weights_x_, wy = weights_y_, in, out,
+                            keep = intermediate_] {
+      cpu.parallel_rows(src.height, [&](int y0, int y1) {
+        if (input_u8)
+          cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1);
+        else
+          cpu::gaussian_rows_horizontal<float>(src, wx->data(), rx, mid, y0, y1);
+      });
+      cpu.parallel_rows(
+          src.height, [&](int y0, int y1) { cpu::gaussian_rows_vertical(as_const(mid), wy->data(), ry, dst, y0, y1); });
+    });
+    return;
+  }
+#ifdef PARVIS_WITH_OPENCL
+  auto& cl = detail::opencl_backend(executor);
+  const cl::NDRange global(detail::round_up(static_cast<std::size_t>(in.width()), 64),
+                           static_cast<std::size_t>(in.height()));
+  cl.launch("gaussian_horizontal", "gaussian", input_u8 ? "-DINPUT_U8=1" : "-DINPUT_U8=0", "gaussian_horizontal",
+            global, cl::NDRange(64, 1), detail::cl_buffer(in), detail::cl_offset(in), detail::cl_stride(in),
+            detail::cl_buffer(intermediate_), detail::cl_offset(intermediate_), detail::cl_stride(intermediate_),
+            in.width(), in.height(), detail::cl_buffer(device_weights_x_), rx);
+  cl.launch("gaussian_vertical", "gaussian", "-DINPUT_U8=0", "gaussian_vertical", global, cl::NDRange(64, 1),
+            detail::cl_buffer(intermediate_), detail::cl_offset(intermediate_), detail::cl_stride(intermediate_),
+            detail::cl_buffer(out), detail::cl_offset(out), detail::cl_stride(out), in.width(), in.height(),
+            detail::cl_buffer(device_weights_y_), ry);
+#endif
+}
+
+void gaussian_filter(const Executor& executor, const Image& in, const Image& out, double sigma_x, double sigma_y) {
+  GaussianPlan plan(sigma_x, sigma_y);
+  plan.run(executor, in, out);
+}
+
+void threshold(const Executor& executor, const Image& in, const Image& out, float value) {
+  const char* fn = "threshold";
+  auto& backend = executor.impl();
+  detail::require_image(backend, in, PixelFormat::f32, fn, "in");
+  detail::require_image(backend, out, PixelFormat::u8, fn, "out");
+  detail::require_same_size(in, out, fn, "in", "out");
+  require(!detail::images_overlap(in, out), fn, "out", "overlaps in");
+  require(std::isfinite(value), fn, "value", "must be finite");
+  if (in.empty()) return;
+  if (executor.backend() == Backend::cpu) {
+    auto& cpu = detail::cpu_backend(executor);
+    const ConstHostView src = as_const(detail::cpu_view(in));
+    const HostView dst = detail::cpu_view(out);
+    cpu.submit("threshold", [&cpu, src, dst, value, in, out] {
+      cpu.parallel_rows(src.height, [&](int y0, int y1) { cpu::threshold_rows(src, value, dst, y0, y1); });
+    });
+    return;
+  }
+#ifdef PARVIS_WITH_OPENCL
+  auto& cl = detail::opencl_backend(executor);
+  cl.launch(
+      "threshold", "gaussian", "-DINPUT_U8=0", "threshold",
+      cl::NDRange(detail::round_up(static_cast<std::size_t>(in.width()), 64), static_cast<std::size_t>(in.height())),
+      cl::NDRange(64, 1), detail::cl_buffer(in), detail::cl_offset(in), detail::cl_stride(in), detail::cl_buffer(out),
+      detail::cl_offset(out), detail::cl_stride(out), in.width(), in.height(), value);
+#endif
+}
+
+}  // namespace parvis

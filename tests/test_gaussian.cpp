@@ -1,0 +1,193 @@
+// Separable Gaussian on every backend: weights against the oracle, the filter against the oracle
+// (double) and cv::sepFilter2D (same float weights, BORDER_CONSTANT) within 1e-5 for inputs in
+// [0, 1], u8 and f32 inputs of odd sizes with strides and ROIs, identical bits across backends, the
+// paper's peak values behind the default threshold, the threshold itself, and bad input.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "backends.hpp"
+#include "gaussian_oracle.hpp"
+#include "parvis/error.hpp"
+#include "parvis/gaussian.hpp"
+#include "test_images.hpp"
+
+using parvis::PixelFormat;
+using parvis_test::HostImage;
+
+namespace {
+
+std::vector<float> filter(const parvis::Executor& ex, const parvis::ConstHostView& in, double sx, double sy) {
+  parvis::GaussianPlan plan(sx, sy);
+  const parvis::Image src = ex.upload(in);
+  const parvis::Image dst = ex.allocate(in.width, in.height, PixelFormat::f32);
+  plan.run(ex, src, dst);
+  HostImage got(in.width, in.height, PixelFormat::f32, 8);
+  ex.download(dst, got.view());
+  EXPECT_TRUE(got.guard_intact());
+  return parvis_test::pixels_of<float>(got.view());
+}
+
+HostImage random_image(int w, int h, PixelFormat f, std::mt19937& rng) {
+  HostImage img(w, h, f, 12);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::bernoulli_distribution one(0.3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (f == PixelFormat::f32)
+        img.row<float>(y)[x] = unit(rng);
+      else
+        img.row<std::uint8_t>(y)[x] = one(rng) ? 1 : 0;  // the object map's 0 / 1
+    }
+  return img;
+}
+
+std::vector<double> as_double(const HostImage& img, PixelFormat f) {
+  std::vector<double> out;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x)
+      out.push_back(f == PixelFormat::f32 ? img.row<float>(y)[x] : img.row<std::uint8_t>(y)[x]);
+  return out;
+}
+
+class GaussianTest : public parvis_test::BackendTest {};
+
+TEST(GaussianWeights, MatchOracleAndSpecRules) {
+  for (double s : {0.0, 0.3, 1.0, 2.0, 2.5, 7.7})
+    EXPECT_EQ(parvis::gaussian_weights(s), parvis_oracle::gaussian_weights(s));
+  EXPECT_EQ(parvis::gaussian_weights(2.0).size(), 13u);  // radius ceil(6) = 6
+  EXPECT_EQ(parvis::gaussian_weights(0.0), std::vector<float>{1.0f});
+  EXPECT_THROW(parvis::gaussian_weights(-1.0), parvis::Error);
+  EXPECT_THROW(parvis::gaussian_weights(std::nan("")), parvis::Error);
+  EXPECT_THROW(parvis::gaussian_weights(INFINITY), parvis::Error);
+  EXPECT_THROW(parvis::gaussian_weights(1e6), parvis::Error);
+}
+
+TEST_P(GaussianTest, MatchesOracleAndSepFilter2DOnRandomImages) {
+  std::mt19937 rng(41);
+  const std::vector<std::pair<int, int>> sizes{{1, 1}, {2, 7}, {13, 3}, {160, 160}, {511, 423}};
+  const std::vector<std::pair<double, double>> sigmas{{2.0, 1.0}, {0.0, 1.5}, {1.0, 0.0}, {0.7, 3.2}};
+  for (const auto& [w, h] : sizes)
+    for (const auto& [sx, sy] : sigmas)
+      for (const PixelFormat f : {PixelFormat::f32, PixelFormat::u8}) {
+        const HostImage img = random_image(w, h, f, rng);
+        const auto got = filter(ex(), img.view(), sx, sy);
+        const auto expected = parvis_oracle::gaussian_filter(as_double(img, f), w, h, sx, sy);
+        cv::Mat src(h, w, CV_32F);
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            src.at<float>(y, x) = f == PixelFormat::f32 ? img.row<float>(y)[x] : img.row<std::uint8_t>(y)[x];
+        const auto wx = parvis::gaussian_weights(sx), wy = parvis::gaussian_weights(sy);
+        cv::Mat opencv;
+        cv::sepFilter2D(src, opencv, CV_32F, cv::Mat(wx, true), cv::Mat(wy, true), cv::Point(-1, -1), 0,
+                        cv::BORDER_CONSTANT);
+        double worst_oracle = 0, worst_opencv = 0;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * w + x;
+            worst_oracle = std::max(worst_oracle, std::abs(got[i] - expected[i]));
+            worst_opencv = std::max(worst_opencv, std::abs(static_cast<double>(got[i]) - opencv.at<float>(y, x)));
+          }
+        EXPECT_LT(worst_oracle, 1e-5) << w << "x" << h << " sigma " << sx << "," << sy;
+        EXPECT_LT(worst_opencv, 1e-5) << w << "x" << h << " sigma " << sx << "," << sy;
+      }
+}
+
+TEST_P(GaussianTest, RoisInPlaceAndPlanReuse) {
+  std::mt19937 rng(43);
+  const HostImage img = random_image(120, 90, PixelFormat::f32, rng);
+  HostImage window(100, 70, PixelFormat::f32);
+  for (int y = 0; y < 70; ++y) std::memcpy(window.row<float>(y), img.row<float>(y + 11) + 9, 100 * sizeof(float));
+  const auto expected = filter(ex(), window.view(), 2.0, 1.0);
+  parvis::GaussianPlan plan(2.0, 1.0);
+  const parvis::Image src = ex().upload(img.view());
+  const parvis::Image dst_big = ex().allocate(130, 100, PixelFormat::f32);
+  ex().fill(dst_big, 0);
+  for (int frame = 0; frame < 2; ++frame) {
+    // The window's border is the image border: pixels outside it count as 0, not as the parent's.
+    plan.run(ex(), src.roi(9, 11, 100, 70), dst_big.roi(3, 4, 100, 70));
+    HostImage got(100, 70, PixelFormat::f32);
+    ex().download(dst_big.roi(3, 4, 100, 70), got.view());
+    ASSERT_EQ(parvis_test::pixels_of<float>(got.view()), expected) << frame;
+  }
+  // In place on an f32 image gives the same as out of place.
+  const parvis::Image inplace = ex().upload(window.view());
+  plan.run(ex(), inplace, inplace);
+  HostImage got(100, 70, PixelFormat::f32);
+  ex().download(inplace, got.view());
+  EXPECT_EQ(parvis_test::pixels_of<float>(got.view()), expected);
+}
+
+TEST_P(GaussianTest, PaperSigmasKeepAPostAndDropAnIsolatedCell) {
+  // 0 / 1 object maps on the 160 x 160 grid: one isolated cell; a 10 cm post seen from the front
+  // (2 columns x 1 row); a robot's 50 cm front (10 columns x 1 row).
+  auto peak = [&](int columns) {
+    HostImage map(160, 160, PixelFormat::u8);
+    for (int y = 0; y < 160; ++y) std::memset(map.row<std::uint8_t>(y), 0, 160);
+    for (int c = 0; c < columns; ++c) map.row<std::uint8_t>(80)[70 + c] = 1;
+    const auto out = filter(ex(), map.view(), parvis::obstacle_sigma_x, parvis::obstacle_sigma_y);
+    return *std::max_element(out.begin(), out.end());
+  };
+  const float isolated = peak(1), post = peak(2), robot = peak(10);
+  EXPECT_NEAR(isolated, 0.08f, 0.005f);
+  EXPECT_NEAR(post, 0.15f, 0.005f);
+  EXPECT_NEAR(robot, 0.4f, 0.02f);
+  EXPECT_LT(isolated, parvis::obstacle_threshold);
+  EXPECT_GE(post, parvis::obstacle_threshold);
+}
+
+TEST_P(GaussianTest, ThresholdWritesZeroAnd255) {
+  HostImage img(7, 3, PixelFormat::f32, 4);
+  const float values[7] = {0.0f, 0.1199f, 0.12f, 0.5f, -1.0f, NAN, INFINITY};
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 7; ++x) img.row<float>(y)[x] = values[x];
+  const parvis::Image src = ex().upload(img.view());
+  const parvis::Image dst = ex().allocate(7, 3, PixelFormat::u8);
+  parvis::threshold(ex(), src, dst, 0.12f);
+  HostImage got(7, 3, PixelFormat::u8, 2);
+  ex().download(dst, got.view());
+  const std::uint8_t expected[7] = {0, 0, 255, 255, 0, 0, 255};
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 7; ++x) EXPECT_EQ(got.row<std::uint8_t>(y)[x], expected[x]) << x;
+  EXPECT_TRUE(got.guard_intact());
+}
+
+TEST_P(GaussianTest, BadInputsRaiseErrorsNamingTheArgument) {
+  parvis::GaussianPlan plan(2.0, 1.0);
+  const parvis::Image f = ex().allocate(16, 16, PixelFormat::f32);
+  const parvis::Image u = ex().allocate(16, 16, PixelFormat::u8);
+  auto message = [](auto&& fn) {
+    try {
+      fn();
+    } catch (const parvis::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(none)");
+  };
+  auto has = [](const std::string& text, const char* part) { return text.find(part) != std::string::npos; };
+  EXPECT_TRUE(
+      has(message([&] { plan.run(ex(), ex().allocate(16, 16, PixelFormat::u16), f); }), "in must be u8 or f32"));
+  EXPECT_TRUE(has(message([&] { plan.run(ex(), f, u); }), "out must be f32"));
+  EXPECT_TRUE(has(message([&] { plan.run(ex(), f, ex().allocate(16, 8, PixelFormat::f32)); }), "out is 16x8"));
+  EXPECT_TRUE(has(message([&] { plan.run(ex(), f.roi(0, 0, 8, 8), f.roi(1, 1, 8, 8)); }), "partly overlaps"));
+  EXPECT_TRUE(has(message([] { parvis::GaussianPlan bad(-1.0, 1.0); }), "sigma must be finite and >= 0"));
+  EXPECT_TRUE(has(message([&] { parvis::threshold(ex(), u, u, 0.5f); }), "in must be f32"));
+  EXPECT_TRUE(has(message([&] { parvis::threshold(ex(), f, u, NAN); }), "value must be finite"));
+  EXPECT_NO_THROW(plan.run(ex(), f.roi(0, 0, 0, 0), f.roi(0, 0, 0, 0)));
+}
+
+TEST(GaussianAcrossBackends, IdenticalBits) {
+  std::mt19937 rng(47);
+  for (const PixelFormat f : {PixelFormat::f32, PixelFormat::u8}) {
+    const HostImage img = random_image(203, 161, f, rng);
+    std::vector<std::vector<float>> results;
+    for (const auto& backend : parvis_test::test_backends())
+      results.push_back(filter(parvis_test::executor_for(backend), img.view(), 2.0, 1.0));
+    for (const auto& r : results) EXPECT_EQ(r, results.front());
+  }
+}
+
+PARVIS_INSTANTIATE_BACKENDS(GaussianTest);
+
+}  // namespace
