@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "backend_impl.hpp"
+#include "cpu/tsan_annotations.hpp"
 
 namespace parvis::detail {
 
@@ -41,27 +42,42 @@ class CpuBackend final : public BackendImpl {
   // Queues `task` behind earlier submissions. A task that throws is reported by finish().
   void submit(const char* stage, std::function<void()> task);
 
-  // Splits [0, rows) into chunks run on the arena: body(first_row, end_row). Call it from a task.
+  // Splits [0, rows) into one equal chunk per thread, run on the arena: body(first_row, end_row).
+  // Row kernels cost the same per row, so a static split balances them without any stealing
+  // bookkeeping. Call it from a task.
   template <typename Body>
   void parallel_rows(int rows, const Body& body) const {
-    const int grain = rows / (threads_ * 8) + 1;
+    char fork = 0, join = 0;
+    PARVIS_TSAN_RELEASE(&fork);
     arena_->execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, rows, grain),
-                        [&](const tbb::blocked_range<int>& r) { body(r.begin(), r.end()); });
+      tbb::parallel_for(
+          tbb::blocked_range<int>(0, rows),
+          [&](const tbb::blocked_range<int>& r) {
+            PARVIS_TSAN_ACQUIRE(&fork);
+            body(r.begin(), r.end());
+            PARVIS_TSAN_RELEASE(&join);
+          },
+          tbb::static_partitioner());
     });
+    PARVIS_TSAN_ACQUIRE(&join);
   }
 
   // Runs body(chunk, first, end) over `chunks` fixed, equal chunks of [0, count): chunk indices
   // are stable, so per-chunk partial results can be merged in a fixed order.
   template <typename Body>
   void parallel_chunks(int count, int chunks, const Body& body) const {
+    char fork = 0, join = 0;
+    PARVIS_TSAN_RELEASE(&fork);
     arena_->execute([&] {
       tbb::parallel_for(0, chunks, [&](int chunk) {
+        PARVIS_TSAN_ACQUIRE(&fork);
         const long long first = static_cast<long long>(count) * chunk / chunks;
         const long long end = static_cast<long long>(count) * (chunk + 1) / chunks;
         body(chunk, static_cast<int>(first), static_cast<int>(end));
+        PARVIS_TSAN_RELEASE(&join);
       });
     });
+    PARVIS_TSAN_ACQUIRE(&join);
   }
 
  private:
