@@ -1,0 +1,51 @@
+#pragma once
+// Column-label connected component labelling (SPEC section 4) on either backend.
+//
+// Foreground = non-zero mask byte. Output: int32 labels, 0 for background. The label of a component
+// is 1 + the column-major index x*height + y of its first pixel in column-major order (leftmost
+// column, topmost pixel there), whatever the backend or the thread count. With
+// LabelNumbering::compact the labels become 1..N in that same order. Coordinates are the view's.
+// CPU body: parvis/cpu/ccl.hpp; OpenCL body: kernels/ccl.cl; launcher: src/ccl.cpp.
+
+#include <memory>
+
+#include "parvis/executor.hpp"
+
+namespace parvis {
+
+enum class Connectivity { four = 4, eight = 8 };
+
+// canonical: 1 + column-major index of the first pixel; compact: 1..N in increasing canonical order.
+enum class LabelNumbering { canonical, compact };
+
+struct CclOptions {
+  Connectivity connectivity = Connectivity::eight;
+  LabelNumbering numbering = LabelNumbering::canonical;
+};
+
+namespace detail {
+struct CclPlan;
+}
+
+// A labelling plan for one image size: owns every scratch buffer, allocated once in the
+// constructor, so per-frame calls allocate nothing. width * height must be below 2^31 - 1.
+class ConnectedComponents {
+ public:
+  ConnectedComponents(const Executor& executor, int width, int height, CclOptions options = {});
+  ~ConnectedComponents();
+  ConnectedComponents(ConnectedComponents&&) noexcept;
+  ConnectedComponents& operator=(ConnectedComponents&&) noexcept;
+
+  // mask: u8, labels: s32, both of the plan's size (views of larger images are fine). Asynchronous
+  // like every kernel; the plan may be reused at once, calls run in submission order.
+  void label(const Image& mask, const Image& labels);
+
+  int width() const;
+  int height() const;
+  const CclOptions& options() const;
+
+ private:
+  std::shared_ptr<detail::CclPlan> plan_;
+};
+
+}  // namespace parvis

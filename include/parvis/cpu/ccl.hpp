@@ -1,0 +1,196 @@
+#pragma once
+// CPU body of column-label connected component labelling (SPEC section 4), usable on its own on
+// host views. The image is cut into column stripes; each stripe is labelled alone (runs, then a
+// union-find whose root is always the run holding the smallest column-major index), the stripe
+// borders are merged, and every run takes the label 1 + that smallest index, which is the
+// component's first pixel in column-major order: the canonical label, whatever the stripe count.
+//
+// Memory is row-major, so inside a stripe the runs are found along rows (eight mask bytes tested
+// at a time); the key of a run is the column-major index x*height + y of its leftmost pixel, so
+// the minimum over a set is exactly the canonical first pixel.
+
+#include <cstdint>
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "parvis/host_view.hpp"
+
+namespace parvis::cpu {
+
+struct CclRun {
+  std::int32_t x0, x1;  // columns [x0, x1) of one row
+  std::int32_t key;     // column-major index of the run's first pixel
+};
+
+// Scratch of one labelling: runs of every stripe at fixed bases, so stripes never share a slot.
+struct CclScratch {
+  int width = 0, height = 0, stripes = 0;
+  std::int32_t stripe_capacity = 0;   // runs one stripe can hold
+  std::vector<int> stripe_x;          // stripes + 1 column boundaries
+  std::vector<CclRun> runs;           // stripes * stripe_capacity
+  std::vector<std::int32_t> parent;   // union-find over global run indices
+  std::vector<std::int32_t> row_run;  // stripes * (height + 1): first run of each row (global index)
+
+  void resize(int w, int h, int stripe_count) {
+    width = w;
+    height = h;
+    stripes = stripe_count;
+    stripe_x.resize(static_cast<std::size_t>(stripes) + 1);
+    int widest = 0;
+    for (int s = 0; s <= stripes; ++s) {
+      stripe_x[static_cast<std::size_t>(s)] = static_cast<int>(static_cast<long long>(w) * s / stripes);
+      if (s > 0)
+        widest = std::max(widest, stripe_x[static_cast<std::size_t>(s)] - stripe_x[static_cast<std::size_t>(s - 1)]);
+    }
+    // A row of n columns holds at most ceil(n / 2) runs.
+    stripe_capacity = static_cast<std::int32_t>(static_cast<long long>(h) * ((widest + 1) / 2));
+    const std::size_t total = static_cast<std::size_t>(stripe_capacity) * static_cast<std::size_t>(stripes);
+    runs.resize(total);
+    parent.resize(total);
+    row_run.resize(static_cast<std::size_t>(stripes) * (static_cast<std::size_t>(h) + 1));
+  }
+};
+
+// Root of a run, halving the path on the way (single writer: the stripe's own thread).
+inline std::int32_t ccl_find(std::int32_t* parent, std::int32_t r) {
+  while (parent[r] != r) {
+    parent[r] = parent[parent[r]];
+    r = parent[r];
+  }
+  return r;
+}
+
+// Root without writing, for the parallel resolve after all merges.
+inline std::int32_t ccl_find_readonly(const std::int32_t* parent, std::int32_t r) {
+  while (parent[r] != r) r = parent[r];
+  return r;
+}
+
+// Links two sets so that the root keeps the smaller key: the root is always the set's first pixel.
+inline void ccl_union(std::int32_t* parent, const CclRun* runs, std::int32_t a, std::int32_t b) {
+  a = ccl_find(parent, a);
+  b = ccl_find(parent, b);
+  if (a == b) return;
+  if (runs[a].key < runs[b].key)
+    parent[b] = a;
+  else
+    parent[a] = b;
+}
+
+namespace detail {
+
+inline std::uint64_t load8(const std::uint8_t* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, 8);
+  return v;
+}
+// True when some byte of v is zero.
+inline bool has_zero_byte(std::uint64_t v) {
+  return ((v - 0x0101010101010101ull) & ~v & 0x8080808080808080ull) != 0;
+}
+
+// Appends the runs of one row segment [x0, x1) and returns how many were found.
+inline std::int32_t find_runs(const std::uint8_t* row, int x0, int x1, int y, int height, CclRun* out) {
+  std::int32_t n = 0;
+  int x = x0;
+  while (x < x1) {
+    // Background: skip eight zero bytes at a time.
+    while (x + 8 <= x1 && load8(row + x) == 0) x += 8;
+    while (x < x1 && row[x] == 0) ++x;
+    if (x >= x1) break;
+    const int start = x;
+    while (x + 8 <= x1 && !has_zero_byte(load8(row + x))) x += 8;
+    while (x < x1 && row[x] != 0) ++x;
+    out[n++] = {start, x, start * height + y};
+  }
+  return n;
+}
+
+}  // namespace detail
+
+// Labels stripe `s` on its own: finds its runs row by row and unites each run with the runs of the
+// previous row it touches (adjacency widened by one column for 8-connectivity).
+inline void ccl_label_stripe(const ConstHostView& mask, CclScratch& sc, int s, bool eight) {
+  const int x0 = sc.stripe_x[static_cast<std::size_t>(s)];
+  const int x1 = sc.stripe_x[static_cast<std::size_t>(s) + 1];
+  const std::int32_t base = sc.stripe_capacity * s;
+  CclRun* runs = sc.runs.data();
+  std::int32_t* parent = sc.parent.data();
+  std::int32_t* row_run = sc.row_run.data() + static_cast<std::size_t>(s) * (static_cast<std::size_t>(sc.height) + 1);
+  const int reach = eight ? 1 : 0;
+  std::int32_t next = base;
+  std::int32_t prev_begin = base, prev_end = base;
+  for (int y = 0; y < sc.height; ++y) {
+    row_run[y] = next;
+    const std::int32_t begin = next;
+    next += detail::find_runs(mask.row(y), x0, x1, y, sc.height, runs + next);
+    std::int32_t j = prev_begin;
+    for (std::int32_t c = begin; c < next; ++c) {
+      parent[c] = c;
+      const CclRun& run = runs[c];
+      while (j < prev_end && runs[j].x1 + reach <= run.x0) ++j;
+      for (std::int32_t k = j; k < prev_end && runs[k].x0 < run.x1 + reach; ++k) ccl_union(parent, runs, c, k);
+    }
+    prev_begin = begin;
+    prev_end = next;
+  }
+  row_run[sc.height] = next;
+}
+
+// Unites the runs that touch across the border between stripes s - 1 and s. Sequential: each
+// border's cost is one look per row.
+inline void ccl_merge_border(CclScratch& sc, int s, bool eight) {
+  const int border = sc.stripe_x[static_cast<std::size_t>(s)];
+  const std::size_t rows = static_cast<std::size_t>(sc.height) + 1;
+  const std::int32_t* left_rows = sc.row_run.data() + static_cast<std::size_t>(s - 1) * rows;
+  const std::int32_t* right_rows = sc.row_run.data() + static_cast<std::size_t>(s) * rows;
+  const CclRun* runs = sc.runs.data();
+  std::int32_t* parent = sc.parent.data();
+  // The run of row y of the right stripe that starts on the border column, or -1.
+  auto right_at = [&](int y) -> std::int32_t {
+    if (y < 0 || y >= sc.height) return -1;
+    const std::int32_t r = right_rows[y];
+    return r < right_rows[y + 1] && runs[r].x0 == border ? r : -1;
+  };
+  for (int y = 0; y < sc.height; ++y) {
+    if (left_rows[y] == left_rows[y + 1]) continue;
+    const std::int32_t l = left_rows[y + 1] - 1;
+    if (runs[l].x1 != border) continue;
+    for (int dy = eight ? -1 : 0; dy <= (eight ? 1 : 0); ++dy) {
+      const std::int32_t r = right_at(y + dy);
+      if (r >= 0) ccl_union(parent, sc.runs.data(), l, r);
+    }
+  }
+}
+
+// Gives every run of stripe s its final label and writes the stripe's columns of `labels`
+// (int32, same size as the mask). Only reads the union-find, so stripes run in parallel.
+inline void ccl_write_stripe(const CclScratch& sc, int s, const HostView& labels) {
+  const int x0 = sc.stripe_x[static_cast<std::size_t>(s)];
+  const int x1 = sc.stripe_x[static_cast<std::size_t>(s) + 1];
+  const std::int32_t* row_run =
+      sc.row_run.data() + static_cast<std::size_t>(s) * (static_cast<std::size_t>(sc.height) + 1);
+  const CclRun* runs = sc.runs.data();
+  const std::int32_t* parent = sc.parent.data();
+  for (int y = 0; y < sc.height; ++y) {
+    std::int32_t* out = labels.row_as<std::int32_t>(y);
+    int x = x0;
+    for (std::int32_t r = row_run[y]; r < row_run[y + 1]; ++r) {
+      const CclRun& run = runs[r];
+      const std::int32_t value = 1 + runs[ccl_find_readonly(parent, r)].key;
+      for (; x < run.x0; ++x) out[x] = 0;
+      for (; x < run.x1; ++x) out[x] = value;
+    }
+    for (; x < x1; ++x) out[x] = 0;
+  }
+}
+
+// The whole labelling on one thread: what the stripes do, in sequence.
+inline void ccl_label(const ConstHostView& mask, const HostView& labels, CclScratch& sc, bool eight) {
+  for (int s = 0; s < sc.stripes; ++s) ccl_label_stripe(mask, sc, s, eight);
+  for (int s = 1; s < sc.stripes; ++s) ccl_merge_border(sc, s, eight);
+  for (int s = 0; s < sc.stripes; ++s) ccl_write_stripe(sc, s, labels);
+}
+
+}  // namespace parvis::cpu

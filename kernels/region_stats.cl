@@ -1,0 +1,125 @@
+// Region statistics (SPEC section 5). Dense ids come from label_numbering.cl; here, one record of
+// REGION_WORDS 32-bit words per region, accumulated with 32-bit global atomics only (64-bit atomics
+// are an optional extension in OpenCL 1.2): a 64-bit sum is a low word plus a high word that
+// receives the carry each atomic_add on the low word reports. Integer addition commutes, so the
+// result is exact and the same in any order, on any device.
+//
+// Each work-item walks a segment of SEGMENT rows of one column and keeps the vertical run of one
+// label in private registers, so a blob costs one set of atomics per run, not per pixel.
+
+#define REGION_COUNT 0
+#define REGION_SUM_X 1  // lo, hi
+#define REGION_SUM_Y 3
+#define REGION_MIN_X 5
+#define REGION_MIN_Y 6
+#define REGION_MAX_X 7
+#define REGION_MAX_Y 8
+#define REGION_VALID 9
+#define REGION_SUM_PX 10  // X lo, hi; Y lo, hi; Z lo, hi
+#define REGION_WORDS 16
+#define SEGMENT 32
+
+__kernel void region_init(__global int* regions, int count) {
+  const int id = get_global_id(0);
+  if (id >= count) return;
+  __global int* r = regions + (size_t)id * REGION_WORDS;
+  for (int k = 0; k < REGION_WORDS; ++k) r[k] = 0;
+  r[REGION_MIN_X] = INT_MAX;
+  r[REGION_MIN_Y] = INT_MAX;
+  r[REGION_MAX_X] = -1;
+  r[REGION_MAX_Y] = -1;
+}
+
+void add64(volatile __global int* word, long value) {
+  const uint lo = (uint)(value & 0xffffffffL);
+  const uint hi = (uint)((ulong)value >> 32);
+  const uint old = (uint)atomic_add((volatile __global uint*)word, lo);
+  const uint carry = old + lo < old ? 1u : 0u;
+  atomic_add((volatile __global uint*)(word + 1), hi + carry);
+}
+
+typedef struct {
+  int id, x, first_y, last_y, count;
+  long sum_y;
+  int valid;
+  long sum_px, sum_py, sum_pz;
+} RegionRun;
+
+void flush(volatile __global int* regions, const RegionRun* run) {
+  volatile __global int* r = regions + (size_t)run->id * REGION_WORDS;
+  atomic_add(r + REGION_COUNT, run->count);
+  add64(r + REGION_SUM_X, (long)run->x * run->count);
+  add64(r + REGION_SUM_Y, run->sum_y);
+  atomic_min(r + REGION_MIN_X, run->x);
+  atomic_max(r + REGION_MAX_X, run->x);
+  atomic_min(r + REGION_MIN_Y, run->first_y);
+  atomic_max(r + REGION_MAX_Y, run->last_y);
+#if WITH_CLOUD
+  if (run->valid > 0) {
+    atomic_add(r + REGION_VALID, run->valid);
+    add64(r + REGION_SUM_PX, run->sum_px);
+    add64(r + REGION_SUM_PX + 2, run->sum_py);
+    add64(r + REGION_SUM_PX + 4, run->sum_pz);
+  }
+#endif
+}
+
+bool point_coordinate_valid(float v) { return isfinite(v) && fabs(v) < 1e9f; }
+
+// header[1] counts the pixels whose label is not a canonical label of this image.
+__kernel void region_accumulate(__global const int* labels, uint labels_offset, uint labels_stride,
+                                __global const float* cloud, uint cloud_offset, uint cloud_stride,
+                                __global const int* id_of_label, __global const int* label_of_id, int count,
+                                __global int* regions_memory, __global int* header, int width, int height) {
+  const int x = get_global_id(0);
+  const int y0 = get_global_id(1) * SEGMENT;
+  if (x >= width || y0 >= height) return;
+  volatile __global int* regions = regions_memory;
+  const int y1 = min(y0 + SEGMENT, height);
+  const int pixels = width * height;
+  RegionRun run;
+  run.id = -1;
+  int current = 0;
+  int invalid = 0;
+  for (int y = y0; y < y1; ++y) {
+    const int label = PARVIS_CONST_ROW(int, labels, labels_offset, labels_stride, y)[x];
+    if (label != current || label == 0) {
+      if (run.id >= 0) flush(regions, &run);
+      run.id = -1;
+      current = label;
+      if (label == 0) continue;
+      int id = -1;
+      if (label >= 1 && label <= pixels) {
+        id = id_of_label[label - 1];
+        if ((uint)id >= (uint)count || label_of_id[id] != label) id = -1;
+      }
+      if (id < 0) {
+        ++invalid;
+        current = 0;  // every pixel of a bad label is counted
+        continue;
+      }
+      run.id = id;
+      run.x = x;
+      run.first_y = y;
+      run.count = 0;
+      run.sum_y = 0;
+      run.valid = 0;
+      run.sum_px = run.sum_py = run.sum_pz = 0;
+    }
+    run.last_y = y;
+    ++run.count;
+    run.sum_y += y;
+#if WITH_CLOUD
+    __global const float* p = PARVIS_CONST_ROW(float, cloud, cloud_offset, cloud_stride, y) + 3 * x;
+    const float px = p[0], py = p[1], pz = p[2];
+    if (point_coordinate_valid(px) && point_coordinate_valid(py) && point_coordinate_valid(pz)) {
+      ++run.valid;
+      run.sum_px += (long)round(px);
+      run.sum_py += (long)round(py);
+      run.sum_pz += (long)round(pz);
+    }
+#endif
+  }
+  if (run.id >= 0) flush(regions, &run);
+  if (invalid > 0) atomic_add(header + 1, invalid);
+}
