@@ -10,8 +10,8 @@
 // set's root is its smallest column-major index: the first pixel, hence the canonical label.
 // parvis-variants: -DEIGHT=1 | -DEIGHT=0
 
-__kernel void ccl_init(__global const uchar* mask, uint mask_offset, uint mask_stride, __global int* parent,
-                       int width, int height) {
+__kernel void ccl_init(__global const uchar* mask, uint mask_offset, uint mask_stride, __global int* parent, int width,
+                       int height) {
   const int x = get_global_id(0);
   if (x >= width) return;
   __global int* column = parent + (size_t)x * height;
@@ -27,12 +27,16 @@ __kernel void ccl_init(__global const uchar* mask, uint mask_offset, uint mask_s
   }
 }
 
-// Other work-items link roots while this one reads: volatile keeps every read a fresh load.
+// Other work-items link roots while this one reads: volatile keeps every read a fresh load. The
+// path is halved on the way: the value written is an ancestor of the pixel in the same set, and a
+// link it may overwrite was made by an atomic_min that did not find a root, whose caller retries.
 int ccl_root(volatile __global int* parent, int a) {
   int p = parent[a];
   while (p != a) {
+    const int g = parent[p];
+    if (g != p) parent[a] = g;
     a = p;
-    p = parent[a];
+    p = g;
   }
   return a;
 }

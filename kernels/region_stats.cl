@@ -4,8 +4,8 @@
 // receives the carry each atomic_add on the low word reports. Integer addition commutes, so the
 // result is exact and the same in any order, on any device.
 //
-// Each work-item walks a segment of SEGMENT rows of one column and keeps the vertical run of one
-// label in private registers, so a blob costs one set of atomics per run, not per pixel.
+// Each work-item walks a segment of SEGMENT rows of one column and accumulates in private memory,
+// so a blob costs one set of atomics per segment, not per pixel.
 
 #define REGION_COUNT 0
 #define REGION_SUM_X 1  // lo, hi
@@ -17,7 +17,8 @@
 #define REGION_VALID 9
 #define REGION_SUM_PX 10  // X lo, hi; Y lo, hi; Z lo, hi
 #define REGION_WORDS 16
-#define SEGMENT 32
+#define SEGMENT 64
+#define CACHE 4
 
 __kernel void region_init(__global int* regions, int count) {
   const int id = get_global_id(0);
@@ -39,19 +40,19 @@ void add64(volatile __global int* word, long value) {
 }
 
 typedef struct {
-  int id, x, first_y, last_y, count;
+  int id, first_y, last_y, count;
   long sum_y;
   int valid;
   long sum_px, sum_py, sum_pz;
 } RegionRun;
 
-void flush(volatile __global int* regions, const RegionRun* run) {
+void flush(volatile __global int* regions, const RegionRun* run, int x) {
   volatile __global int* r = regions + (size_t)run->id * REGION_WORDS;
   atomic_add(r + REGION_COUNT, run->count);
-  add64(r + REGION_SUM_X, (long)run->x * run->count);
+  add64(r + REGION_SUM_X, (long)x * run->count);
   add64(r + REGION_SUM_Y, run->sum_y);
-  atomic_min(r + REGION_MIN_X, run->x);
-  atomic_max(r + REGION_MAX_X, run->x);
+  atomic_min(r + REGION_MIN_X, x);
+  atomic_max(r + REGION_MAX_X, x);
   atomic_min(r + REGION_MIN_Y, run->first_y);
   atomic_max(r + REGION_MAX_Y, run->last_y);
 #if WITH_CLOUD
@@ -64,9 +65,13 @@ void flush(volatile __global int* regions, const RegionRun* run) {
 #endif
 }
 
-bool point_coordinate_valid(float v) { return isfinite(v) && fabs(v) < 1e9f; }
+bool point_coordinate_valid(float v) {
+  return isfinite(v) && fabs(v) < 1e9f;
+}
 
-// header[1] counts the pixels whose label is not a canonical label of this image.
+// header[1] counts the pixels whose label is not a canonical label of this image. A work-item
+// keeps CACHE regions in private memory (round-robin eviction), so a segment that crosses a few
+// components, or one component many times (a spiral, a comb), flushes each once.
 __kernel void region_accumulate(__global const int* labels, uint labels_offset, uint labels_stride,
                                 __global const float* cloud, uint cloud_offset, uint cloud_stride,
                                 __global const int* id_of_label, __global const int* label_of_id, int count,
@@ -77,17 +82,16 @@ __kernel void region_accumulate(__global const int* labels, uint labels_offset, 
   volatile __global int* regions = regions_memory;
   const int y1 = min(y0 + SEGMENT, height);
   const int pixels = width * height;
-  RegionRun run;
-  run.id = -1;
-  int current = 0;
+  RegionRun cache[CACHE];
+  for (int k = 0; k < CACHE; ++k) cache[k].id = -1;
+  int victim = 0;
+  int last_label = 0, last_slot = 0;
   int invalid = 0;
   for (int y = y0; y < y1; ++y) {
     const int label = PARVIS_CONST_ROW(int, labels, labels_offset, labels_stride, y)[x];
-    if (label != current || label == 0) {
-      if (run.id >= 0) flush(regions, &run);
-      run.id = -1;
-      current = label;
-      if (label == 0) continue;
+    if (label == 0) continue;
+    int slot = last_slot;
+    if (label != last_label) {
       int id = -1;
       if (label >= 1 && label <= pixels) {
         id = id_of_label[label - 1];
@@ -95,31 +99,42 @@ __kernel void region_accumulate(__global const int* labels, uint labels_offset, 
       }
       if (id < 0) {
         ++invalid;
-        current = 0;  // every pixel of a bad label is counted
+        last_label = 0;
         continue;
       }
-      run.id = id;
-      run.x = x;
-      run.first_y = y;
-      run.count = 0;
-      run.sum_y = 0;
-      run.valid = 0;
-      run.sum_px = run.sum_py = run.sum_pz = 0;
+      slot = -1;
+      for (int k = 0; k < CACHE; ++k)
+        if (cache[k].id == id) slot = k;
+      if (slot < 0) {
+        slot = victim;
+        victim = (victim + 1) % CACHE;
+        if (cache[slot].id >= 0) flush(regions, &cache[slot], x);
+        cache[slot].id = id;
+        cache[slot].first_y = y;
+        cache[slot].count = 0;
+        cache[slot].sum_y = 0;
+        cache[slot].valid = 0;
+        cache[slot].sum_px = cache[slot].sum_py = cache[slot].sum_pz = 0;
+      }
+      last_label = label;
+      last_slot = slot;
     }
-    run.last_y = y;
-    ++run.count;
-    run.sum_y += y;
+    RegionRun* run = &cache[slot];
+    run->last_y = y;
+    ++run->count;
+    run->sum_y += y;
 #if WITH_CLOUD
     __global const float* p = PARVIS_CONST_ROW(float, cloud, cloud_offset, cloud_stride, y) + 3 * x;
     const float px = p[0], py = p[1], pz = p[2];
     if (point_coordinate_valid(px) && point_coordinate_valid(py) && point_coordinate_valid(pz)) {
-      ++run.valid;
-      run.sum_px += (long)round(px);
-      run.sum_py += (long)round(py);
-      run.sum_pz += (long)round(pz);
+      ++run->valid;
+      run->sum_px += (long)round(px);
+      run->sum_py += (long)round(py);
+      run->sum_pz += (long)round(pz);
     }
 #endif
   }
-  if (run.id >= 0) flush(regions, &run);
+  for (int k = 0; k < CACHE; ++k)
+    if (cache[k].id >= 0) flush(regions, &cache[k], x);
   if (invalid > 0) atomic_add(header + 1, invalid);
 }

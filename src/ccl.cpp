@@ -99,6 +99,7 @@ void ConnectedComponents::label(const Image& mask, const Image& labels) {
       cpu::CclScratch& sc = plan->scratch;
       cpu.parallel_chunks(sc.stripes, sc.stripes, [&](int s, int, int) { cpu::ccl_label_stripe(in, sc, s, eight); });
       for (int s = 1; s < sc.stripes; ++s) cpu::ccl_merge_border(sc, s, eight);
+      cpu::ccl_flatten_stripe_roots(sc);
       cpu.parallel_chunks(sc.stripes, sc.stripes, [&](int s, int, int) { cpu::ccl_write_stripe(sc, s, out); });
       if (compact) {
         plan->numbering->number_on_cpu(cpu, as_const(out));

@@ -42,7 +42,8 @@ struct RegionPlan {
 namespace {
 
 constexpr const char* kCompute = "RegionStatistics::compute";
-constexpr int kRecordWords = 16;  // REGION_WORDS of kernels/region_stats.cl
+constexpr int kRecordWords = 16;      // REGION_WORDS of kernels/region_stats.cl
+constexpr std::size_t kSegment = 64;  // SEGMENT of kernels/region_stats.cl
 
 std::int64_t join64(std::int32_t lo, std::int32_t hi) {
   return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(hi)) << 32) |
@@ -179,7 +180,7 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
     const Image& points = cloud ? *cloud : labels;  // an unused argument still needs a buffer
     cl.launch("region_accumulate", "region_stats", variant, "region_accumulate",
               cl::NDRange(detail::round_up(static_cast<std::size_t>(width), 64),
-                          (static_cast<std::size_t>(height) + 31) / 32),
+                          (static_cast<std::size_t>(height) + kSegment - 1) / kSegment),
               cl::NDRange(64, 1), detail::cl_buffer(labels), detail::cl_offset(labels), detail::cl_stride(labels),
               detail::cl_buffer(points), detail::cl_offset(points), detail::cl_stride(points),
               detail::cl_buffer(plan.numbering.id_of_label()), detail::cl_buffer(plan.label_of_id), count,

@@ -1,17 +1,18 @@
 #pragma once
 // CPU body of column-label connected component labelling (SPEC section 4), usable on its own on
 // host views. The image is cut into column stripes; each stripe is labelled alone (runs, then a
-// union-find whose root is always the run holding the smallest column-major index), the stripe
+// union-find whose root keeps the smallest column-major index of its set), the stripe
 // borders are merged, and every run takes the label 1 + that smallest index, which is the
 // component's first pixel in column-major order: the canonical label, whatever the stripe count.
 //
-// Memory is row-major, so inside a stripe the runs are found along rows (eight mask bytes tested
+// Memory is row-major, so inside a stripe the runs are found along rows (a bit mask of 64 pixels
 // at a time); the key of a run is the column-major index x*height + y of its leftmost pixel, so
 // the minimum over a set is exactly the canonical first pixel.
 
 #include <cstdint>
 #include <algorithm>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "parvis/host_view.hpp"
@@ -26,10 +27,12 @@ struct CclRun {
 // Scratch of one labelling: runs of every stripe at fixed bases, so stripes never share a slot.
 struct CclScratch {
   int width = 0, height = 0, stripes = 0;
-  std::int32_t stripe_capacity = 0;   // runs one stripe can hold
-  std::vector<int> stripe_x;          // stripes + 1 column boundaries
-  std::vector<CclRun> runs;           // stripes * stripe_capacity
-  std::vector<std::int32_t> parent;   // union-find over global run indices
+  std::int32_t stripe_capacity = 0;  // runs one stripe can hold
+  std::vector<int> stripe_x;         // stripes + 1 column boundaries
+  std::vector<CclRun> runs;          // stripes * stripe_capacity
+  std::vector<std::int32_t> parent;  // union-find over global run indices
+  std::vector<std::int32_t> roots;   // stripe roots of each stripe, at the stripe's base
+  std::vector<std::int32_t> root_count;
   std::vector<std::int32_t> row_run;  // stripes * (height + 1): first run of each row (global index)
 
   void resize(int w, int h, int stripe_count) {
@@ -48,11 +51,14 @@ struct CclScratch {
     const std::size_t total = static_cast<std::size_t>(stripe_capacity) * static_cast<std::size_t>(stripes);
     runs.resize(total);
     parent.resize(total);
+    roots.resize(total);
+    root_count.resize(static_cast<std::size_t>(stripes));
     row_run.resize(static_cast<std::size_t>(stripes) * (static_cast<std::size_t>(h) + 1));
   }
 };
 
-// Root of a run, halving the path on the way (single writer: the stripe's own thread).
+// Root of a run, halving the path on the way (one writer at a time: a stripe's thread, or the
+// sequential border merge).
 inline std::int32_t ccl_find(std::int32_t* parent, std::int32_t r) {
   while (parent[r] != r) {
     parent[r] = parent[parent[r]];
@@ -61,21 +67,15 @@ inline std::int32_t ccl_find(std::int32_t* parent, std::int32_t r) {
   return r;
 }
 
-// Root without writing, for the parallel resolve after all merges.
-inline std::int32_t ccl_find_readonly(const std::int32_t* parent, std::int32_t r) {
-  while (parent[r] != r) r = parent[r];
-  return r;
-}
-
-// Links two sets so that the root keeps the smaller key: the root is always the set's first pixel.
-inline void ccl_union(std::int32_t* parent, const CclRun* runs, std::int32_t a, std::int32_t b) {
+// Links two sets under the smaller run index (so parent[i] <= i always holds, which lets one
+// in-order pass flatten a stripe) and keeps the smaller key at the root: the set's first pixel.
+inline void ccl_union(std::int32_t* parent, CclRun* runs, std::int32_t a, std::int32_t b) {
   a = ccl_find(parent, a);
   b = ccl_find(parent, b);
   if (a == b) return;
-  if (runs[a].key < runs[b].key)
-    parent[b] = a;
-  else
-    parent[a] = b;
+  if (a > b) std::swap(a, b);
+  parent[b] = a;
+  if (runs[b].key < runs[a].key) runs[a].key = runs[b].key;
 }
 
 namespace detail {
@@ -90,20 +90,51 @@ inline bool has_zero_byte(std::uint64_t v) {
   return ((v - 0x0101010101010101ull) & ~v & 0x8080808080808080ull) != 0;
 }
 
-// Appends the runs of one row segment [x0, x1) and returns how many were found.
+// One bit per byte of v, bit i set when byte i (in memory order) is non-zero.
+inline std::uint64_t nonzero_bits8(std::uint64_t v) {
+  v |= v >> 4;
+  v |= v >> 2;
+  v |= v >> 1;
+  v &= 0x0101010101010101ull;
+  // Little-endian: byte i is bits 8i..8i+7; the multiply gathers bit 8i into bit 56 + i.
+  return (v * 0x0102040810204080ull) >> 56;
+}
+
+// Appends the runs of one row segment [x0, x1) and returns how many were found. The row becomes a
+// bit mask, 64 pixels at a time, whose 0-1 and 1-0 transitions are the run ends: no branch per
+// pixel, so random masks cost no more than their runs.
 inline std::int32_t find_runs(const std::uint8_t* row, int x0, int x1, int y, int height, CclRun* out) {
   std::int32_t n = 0;
-  int x = x0;
-  while (x < x1) {
-    // Background: skip eight zero bytes at a time.
-    while (x + 8 <= x1 && load8(row + x) == 0) x += 8;
-    while (x < x1 && row[x] == 0) ++x;
-    if (x >= x1) break;
-    const int start = x;
-    while (x + 8 <= x1 && !has_zero_byte(load8(row + x))) x += 8;
-    while (x < x1 && row[x] != 0) ++x;
-    out[n++] = {start, x, start * height + y};
+  bool inside = false;
+  int start = 0;
+  std::uint64_t previous_top = 0;  // last pixel of the previous block
+  for (int bx = x0; bx < x1; bx += 64) {
+    const int count = std::min(64, x1 - bx);
+    std::uint64_t bits = 0;
+    int i = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    for (; i + 8 <= count; i += 8) bits |= nonzero_bits8(load8(row + bx + i)) << i;
+#endif
+    for (; i < count; ++i) bits |= static_cast<std::uint64_t>(row[bx + i] != 0) << i;
+    if (bits == 0 && !inside) continue;
+    // A bit of `change` marks a pixel that differs from its left neighbour.
+    std::uint64_t change = bits ^ ((bits << 1) | previous_top);
+    previous_top = bits >> 63;
+    while (change) {
+      const int at = bx + __builtin_ctzll(change);
+      change &= change - 1;
+      if (!inside)
+        start = at;
+      else
+        out[n++] = {start, at, start * height + y};
+      inside = !inside;
+    }
+    if (count < 64 && inside) {
+      out[n++] = {start, bx + count, start * height + y};
+      inside = false;
+    }
   }
+  if (inside) out[n++] = {start, x1, start * height + y};
   return n;
 }
 
@@ -136,6 +167,14 @@ inline void ccl_label_stripe(const ConstHostView& mask, CclScratch& sc, int s, b
     prev_end = next;
   }
   row_run[sc.height] = next;
+  // Every parent precedes its child, so in index order each run meets an already flat parent.
+  std::int32_t* roots = sc.roots.data() + base;
+  std::int32_t n = 0;
+  for (std::int32_t r = base; r < next; ++r) {
+    parent[r] = parent[parent[r]];
+    if (parent[r] == r) roots[n++] = r;
+  }
+  sc.root_count[static_cast<std::size_t>(s)] = n;
 }
 
 // Unites the runs that touch across the border between stripes s - 1 and s. Sequential: each
@@ -145,7 +184,7 @@ inline void ccl_merge_border(CclScratch& sc, int s, bool eight) {
   const std::size_t rows = static_cast<std::size_t>(sc.height) + 1;
   const std::int32_t* left_rows = sc.row_run.data() + static_cast<std::size_t>(s - 1) * rows;
   const std::int32_t* right_rows = sc.row_run.data() + static_cast<std::size_t>(s) * rows;
-  const CclRun* runs = sc.runs.data();
+  CclRun* runs = sc.runs.data();
   std::int32_t* parent = sc.parent.data();
   // The run of row y of the right stripe that starts on the border column, or -1.
   auto right_at = [&](int y) -> std::int32_t {
@@ -164,6 +203,19 @@ inline void ccl_merge_border(CclScratch& sc, int s, bool eight) {
   }
 }
 
+// After the border merges, one thread: links only ever join stripe roots, and each points to a
+// smaller index, so stripe roots taken in index order (stripe by stripe) are flattened in one pass.
+inline void ccl_flatten_stripe_roots(CclScratch& sc) {
+  std::int32_t* parent = sc.parent.data();
+  for (int s = 0; s < sc.stripes; ++s) {
+    const std::int32_t* roots = sc.roots.data() + static_cast<std::size_t>(sc.stripe_capacity) * s;
+    for (std::int32_t i = 0; i < sc.root_count[static_cast<std::size_t>(s)]; ++i) {
+      const std::int32_t r = roots[i];
+      parent[r] = parent[parent[r]];
+    }
+  }
+}
+
 // Gives every run of stripe s its final label and writes the stripe's columns of `labels`
 // (int32, same size as the mask). Only reads the union-find, so stripes run in parallel.
 inline void ccl_write_stripe(const CclScratch& sc, int s, const HostView& labels) {
@@ -178,7 +230,8 @@ inline void ccl_write_stripe(const CclScratch& sc, int s, const HostView& labels
     int x = x0;
     for (std::int32_t r = row_run[y]; r < row_run[y + 1]; ++r) {
       const CclRun& run = runs[r];
-      const std::int32_t value = 1 + runs[ccl_find_readonly(parent, r)].key;
+      // parent[r] is r's stripe root, whose parent is the final root.
+      const std::int32_t value = 1 + runs[parent[parent[r]]].key;
       for (; x < run.x0; ++x) out[x] = 0;
       for (; x < run.x1; ++x) out[x] = value;
     }
@@ -190,6 +243,7 @@ inline void ccl_write_stripe(const CclScratch& sc, int s, const HostView& labels
 inline void ccl_label(const ConstHostView& mask, const HostView& labels, CclScratch& sc, bool eight) {
   for (int s = 0; s < sc.stripes; ++s) ccl_label_stripe(mask, sc, s, eight);
   for (int s = 1; s < sc.stripes; ++s) ccl_merge_border(sc, s, eight);
+  ccl_flatten_stripe_roots(sc);
   for (int s = 0; s < sc.stripes; ++s) ccl_write_stripe(sc, s, labels);
 }
 
