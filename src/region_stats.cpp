@@ -142,18 +142,26 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
         for (std::size_t i = 0; i < count; ++i) acc[i].clear();
         plan->bad_pixels[static_cast<std::size_t>(chunk)] = cpu::region_accumulate_rows(lv, cv, n, acc.data(), y0, y1);
       });
+      // Chunk partials merged in chunk order, in parallel over the regions, in label order.
+      plan->out.resize(count);
+      cpu.parallel_rows(n.count, [&](int first, int end) {
+        for (int id = first; id < end; ++id) {
+          const auto slot = static_cast<std::size_t>(n.slot_of_id[static_cast<std::size_t>(id)]);
+          cpu::RegionPartial total = plan->partials[0][slot];
+          for (std::size_t c = 1; c < plan->partials.size(); ++c) total.add(plan->partials[c][slot]);
+          plan->out[static_cast<std::size_t>(id)] = finish_region(n.label_of_slot[slot], total);
+        }
+      });
     });
     executor.finish();
-    const cpu::LabelNumbering& n = plan.numbering.numbering();
     std::int64_t bad = 0;
     for (std::int64_t b : plan.bad_pixels) bad += b;
+    if (bad != 0) plan.out.clear();
     require_canonical(bad);
-    for (std::int32_t id = 0; id < n.count; ++id) {
-      cpu::RegionPartial total = plan.partials[0][static_cast<std::size_t>(id)];
-      for (std::size_t c = 1; c < plan.partials.size(); ++c) total.add(plan.partials[c][static_cast<std::size_t>(id)]);
-      if (total.count < min_area) continue;
-      plan.out.push_back(finish_region(n.label_of_id[static_cast<std::size_t>(id)], total));
-    }
+    if (min_area > 0)
+      plan.out.erase(
+          std::remove_if(plan.out.begin(), plan.out.end(), [min_area](const Region& r) { return r.count < min_area; }),
+          plan.out.end());
     return plan.out;
   }
 #ifdef PARVIS_WITH_OPENCL

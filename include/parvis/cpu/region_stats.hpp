@@ -43,7 +43,7 @@ inline bool region_point_valid(float v) {
   return std::isfinite(v) && std::fabs(v) < 1e9f;
 }
 
-// Accumulates rows [y0, y1) into `acc` (indexed by dense id, cleared by the caller). `cloud` is an
+// Accumulates rows [y0, y1) into `acc` (indexed by raster slot, cleared by the caller). `cloud` is an
 // xyz_f32 view of the same size or has null data. Returns how many pixels carry a label that is
 // not a canonical label of this image.
 inline std::int64_t region_accumulate_rows(const ConstHostView& labels, const ConstHostView& cloud,
@@ -63,7 +63,7 @@ inline std::int64_t region_accumulate_rows(const ConstHostView& labels, const Co
       // A horizontal run of one label is accumulated at once: its sums have closed forms.
       const int start = x;
       while (x < width && row[x] == label) ++x;
-      const std::int32_t id = numbering.id(label);
+      const std::int32_t id = numbering.slot(label);
       if (id < 0) {
         invalid += x - start;
         continue;
