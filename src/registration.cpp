@@ -23,8 +23,9 @@ namespace {
 
 constexpr const char* ctor = "Registration";
 
-// Colour rows per z-buffer band on the CPU: small enough that a band's cells stay in cache
-// between clearing and writing them, large enough that few depth rows are scanned twice.
+// Colour rows per z-buffer band on the CPU: small enough that a band's buffer (rows x 1920 floats)
+// stays in cache from clearing to resolving, large enough that few depth rows are scanned by two
+// bands (a Kinect v2 depth row spans ~15 colour rows).
 constexpr int zbuffer_band_rows = 32;
 
 void validate_options(const RegistrationOptions& o) {
@@ -83,10 +84,12 @@ struct Registration::Plan {
 
   // Tables: sample for both models, map_x and y_c for the Kinect v2 model.
   Image sample, map_x, y_c;
-  // This frame's and the previous frame's colour positions (and, on the CPU, their row spans);
-  // the previous ones say which z-buffer cells to reset.
-  Image position[2], spans[2];
+  // Colour positions of this frame and (OpenCL, which resets the z-buffer window by window) of
+  // the previous one; on the CPU only position[0] and the row spans are used.
+  Image position[2], spans;
   int current = 0;
+  // CPU only: one band's z-buffer rows per pool thread.
+  Image band_scratch;
 
   Image undistorted, index, registered, cloud, class_mask, zbuffer;
 
@@ -103,7 +106,7 @@ Registration::Registration(const Executor& executor, const CameraModel& model, c
   p.dh = model.depth_height();
   p.cw = model.colour_width();
   p.ch = model.colour_height();
-  p.keep_zbuffer = options.occlusion_filter || options.zbuffer_output;
+  p.keep_zbuffer = options.zbuffer_output;
 
   const Executor& ex = p.ex;
   p.sample = ex.allocate(p.dw, p.dh, PixelFormat::s32);
@@ -113,15 +116,17 @@ Registration::Registration(const Executor& executor, const CameraModel& model, c
   for (int k = 0; k < 2; ++k) {
     p.position[k] = ex.allocate(p.dw, p.dh, PixelFormat::s32);
     ex.fill(p.position[k], 0xff);  // -1: no previous window to clear
-    p.spans[k] = ex.allocate(ex.backend() == Backend::cpu ? 2 : 0, p.dh, PixelFormat::s32);
   }
+  p.spans = ex.allocate(ex.backend() == Backend::cpu ? 2 : 0, p.dh, PixelFormat::s32);
   p.undistorted = ex.allocate(p.dw, p.dh, PixelFormat::f32);
   p.index = ex.allocate(p.dw, p.dh, PixelFormat::s32);
   p.registered = ex.allocate(p.dw, p.dh, options.colour_format);
   p.cloud = ex.allocate(p.dw, p.dh, PixelFormat::xyz_f32);
   p.class_mask = ex.allocate(p.dw, p.dh, PixelFormat::u8);
   ex.fill(p.class_mask, 0);
-  p.zbuffer = ex.allocate(p.keep_zbuffer ? p.cw : 0, p.keep_zbuffer ? p.ch : 0, PixelFormat::f32);
+  // OpenCL keeps a colour-sized z-buffer for its atomics in any case; the CPU only for the output.
+  const bool full_zbuffer = p.keep_zbuffer || (options.occlusion_filter && ex.backend() == Backend::opencl);
+  p.zbuffer = ex.allocate(full_zbuffer ? p.cw : 0, full_zbuffer ? p.ch : 0, PixelFormat::f32);
 
   if (ex.backend() == Backend::cpu) {
     auto& cpu = detail::cpu_backend(ex);
@@ -132,10 +137,8 @@ Registration::Registration(const Executor& executor, const CameraModel& model, c
         for (int x = 0; x < z.width; ++x) row[x] = std::numeric_limits<float>::infinity();
       }
     }
-    for (const Image& s : p.spans) {
-      auto* spans = host_array<cpu::RowSpan>(s);
-      for (int y = 0; y < p.dh; ++y) spans[y] = cpu::empty_span;
-    }
+    const bool bands = options.occlusion_filter || options.zbuffer_output;
+    p.band_scratch = ex.allocate(bands ? p.cw : 0, bands ? zbuffer_band_rows * cpu.threads() : 0, PixelFormat::f32);
     std::int32_t* sample = host_array<std::int32_t>(p.sample);
     const int dh = p.dh;
     if (kinect) {
@@ -162,7 +165,7 @@ Registration::Registration(const Executor& executor, const CameraModel& model, c
   p.parameters = ex.upload({reinterpret_cast<const std::uint8_t*>(prm.data()), static_cast<int>(prm.size()), 1,
                             prm.size() * sizeof(float), PixelFormat::f32});
   p.dummy = ex.allocate(4, 1, PixelFormat::u8);
-  if (p.keep_zbuffer) {
+  if (full_zbuffer) {
     // +inf is 0x7f800000; a byte fill cannot write it, so upload one row and copy it down.
     const std::vector<float> row(static_cast<std::size_t>(p.cw), std::numeric_limits<float>::infinity());
     for (int y = 0; y < p.ch; ++y)
@@ -216,34 +219,35 @@ cpu::LutShifts shifts_of(const DeviceLut& lut) {
 }
 
 // Runs pass 1 on the CPU for the model, depth type and channel count at hand.
-template <typename Depth, int Channels>
+template <typename Depth, int Channels, bool ColourNow>
 void cpu_map(const CameraModel& model, const ConstHostView& depth, const std::int32_t* sample, const float* map_x,
              const std::int32_t* y_c, float z_min, float z_max, const ConstHostView& colour,
              const cpu::SegmentTable& lut, const cpu::RegistrationViews& out, int y0, int y1) {
   const int cw = model.colour_width();
   if (const auto* k = model.kinect_v2()) {
     const cpu::KinectProjector project{map_x, y_c, k->colour.shift_m, k->colour.fx, k->colour.cx + 0.5f, cw};
-    cpu::map_rows<Depth, cpu::KinectProjector, Channels>(depth, sample, project, k->depth, z_min, z_max, cw, colour,
-                                                         lut, out, y0, y1);
+    cpu::map_rows<Depth, cpu::KinectProjector, Channels, ColourNow>(depth, sample, project, k->depth, z_min, z_max, cw,
+                                                                    colour, lut, out, y0, y1);
   } else {
     const auto* g = model.generic();
     cpu::GenericProjector project{g->depth, g->colour, {}, {}, g->depth_shift_mm};
     for (int i = 0; i < 9; ++i) project.r[i] = g->rotation[static_cast<std::size_t>(i)];
     for (int i = 0; i < 3; ++i) project.t[i] = g->translation_mm[static_cast<std::size_t>(i)];
-    cpu::map_rows<Depth, cpu::GenericProjector, Channels>(depth, sample, project, g->depth, z_min, z_max, cw, colour,
-                                                          lut, out, y0, y1);
+    cpu::map_rows<Depth, cpu::GenericProjector, Channels, ColourNow>(depth, sample, project, g->depth, z_min, z_max, cw,
+                                                                     colour, lut, out, y0, y1);
   }
 }
 
-template <int Channels>
+template <int Channels, bool ColourNow>
 void cpu_map_any_depth(const CameraModel& model, const ConstHostView& depth, const std::int32_t* sample,
                        const float* map_x, const std::int32_t* y_c, float z_min, float z_max,
                        const ConstHostView& colour, const cpu::SegmentTable& lut, const cpu::RegistrationViews& out,
                        int y0, int y1) {
   if (depth.format == PixelFormat::u16)
-    cpu_map<std::uint16_t, Channels>(model, depth, sample, map_x, y_c, z_min, z_max, colour, lut, out, y0, y1);
+    cpu_map<std::uint16_t, Channels, ColourNow>(model, depth, sample, map_x, y_c, z_min, z_max, colour, lut, out, y0,
+                                                y1);
   else
-    cpu_map<float, Channels>(model, depth, sample, map_x, y_c, z_min, z_max, colour, lut, out, y0, y1);
+    cpu_map<float, Channels, ColourNow>(model, depth, sample, map_x, y_c, z_min, z_max, colour, lut, out, y0, y1);
 }
 
 }  // namespace
@@ -269,9 +273,6 @@ void Registration::submit(const Image& depth, const Image& colour, const DeviceL
     segment_table = device_lut->table();
     segment_shifts = shifts_of(*device_lut);
   }
-  const int previous = p.current;
-  p.current = 1 - p.current;
-  const int now = p.current;
   const bool filter = p.options.occlusion_filter;
   const int channels = static_cast<int>(bytes_per_pixel(p.options.colour_format));
   const float z_min = p.options.min_depth_mm, z_max = p.options.max_depth_mm;
@@ -284,10 +285,10 @@ void Registration::submit(const Image& depth, const Image& colour, const DeviceL
       lut.table = detail::cpu_view(segment_table).data;
       lut.shifts = segment_shifts;
     }
-    const cpu::RegistrationViews out{detail::cpu_view(p.undistorted),       detail::cpu_view(p.index),
-                                     detail::cpu_view(p.registered),        detail::cpu_view(p.cloud),
-                                     detail::cpu_view(p.class_mask),        host_array<std::int32_t>(p.position[now]),
-                                     host_array<cpu::RowSpan>(p.spans[now])};
+    const cpu::RegistrationViews out{detail::cpu_view(p.undistorted),  detail::cpu_view(p.index),
+                                     detail::cpu_view(p.registered),   detail::cpu_view(p.cloud),
+                                     detail::cpu_view(p.class_mask),   host_array<std::int32_t>(p.position[0]),
+                                     host_array<cpu::RowSpan>(p.spans)};
     const ConstHostView in_depth = as_const(detail::cpu_view(depth));
     const ConstHostView in_colour = as_const(detail::cpu_view(colour));
     const std::int32_t* sample = host_array<std::int32_t>(p.sample);
@@ -297,45 +298,45 @@ void Registration::submit(const Image& depth, const Image& colour, const DeviceL
     const int dh = p.dh;
     // The plan's buffers are kept alive by the Plan; the caller's frames and the table travel
     // with the task, by value.
-    cpu.submit("registration_map", [&cpu, model, in_depth, in_colour, sample, map_x, y_c, z_min, z_max, lut, out, dh,
-                                    filter, channels, depth, colour, table = segment_table] {
+    using MapFn =
+        void (*)(const CameraModel&, const ConstHostView&, const std::int32_t*, const float*, const std::int32_t*,
+                 float, float, const ConstHostView&, const cpu::SegmentTable&, const cpu::RegistrationViews&, int, int);
+    const MapFn map = filter ? (channels == 3 ? &cpu_map_any_depth<3, false> : &cpu_map_any_depth<4, false>)
+                             : (channels == 3 ? &cpu_map_any_depth<3, true> : &cpu_map_any_depth<4, true>);
+    cpu.submit("registration_map", [&cpu, map, model, in_depth, in_colour, sample, map_x, y_c, z_min, z_max, lut, out,
+                                    dh, depth, colour, table = segment_table] {
       cpu.parallel_rows(dh, [&](int y0, int y1) {
-        if (filter)
-          cpu_map_any_depth<0>(*model, in_depth, sample, map_x, y_c, z_min, z_max, in_colour, lut, out, y0, y1);
-        else if (channels == 3)
-          cpu_map_any_depth<3>(*model, in_depth, sample, map_x, y_c, z_min, z_max, in_colour, lut, out, y0, y1);
-        else
-          cpu_map_any_depth<4>(*model, in_depth, sample, map_x, y_c, z_min, z_max, in_colour, lut, out, y0, y1);
+        map(*model, in_depth, sample, map_x, y_c, z_min, z_max, in_colour, lut, out, y0, y1);
       });
     });
-    if (p.keep_zbuffer) {
-      const HostView zbuffer = detail::cpu_view(p.zbuffer);
-      const std::int32_t* old_position = host_array<std::int32_t>(p.position[previous]);
-      const cpu::RowSpan* old_spans = host_array<cpu::RowSpan>(p.spans[previous]);
-      const int ch = p.ch;
-      const int bands = (ch + zbuffer_band_rows - 1) / zbuffer_band_rows;
-      cpu.submit("registration_zbuffer", [&cpu, zbuffer, old_position, old_spans, out, ch, bands] {
+    if (filter || p.keep_zbuffer) {
+      const HostView zbuffer = p.keep_zbuffer ? detail::cpu_view(p.zbuffer) : HostView{};
+      const HostView scratch = detail::cpu_view(p.band_scratch);
+      const int ch = p.ch, bands = (p.ch + zbuffer_band_rows - 1) / zbuffer_band_rows;
+      cpu.submit("registration_zbuffer", [&cpu, zbuffer, scratch, filter, in_colour, lut, out, ch, bands, channels,
+                                          colour, table = segment_table] {
         cpu.parallel_chunks(ch, bands, [&](int, int r0, int r1) {
-          cpu::zbuffer_band(old_position, old_spans, out.position, out.rows, as_const(out.undistorted), zbuffer, r0,
-                            r1);
+          // The pool thread's own slot of band rows; a band runs on one thread from start to end.
+          const int slot = tbb::this_task_arena::current_thread_index();
+          if (slot < 0 || (slot + 1) * zbuffer_band_rows > scratch.height)
+            detail::throw_error("Registration::run: internal: pool thread slot " + std::to_string(slot) +
+                                " has no z-buffer band buffer");
+          HostView mine = scratch;
+          mine.data = scratch.row(slot * zbuffer_band_rows);
+          mine.height = zbuffer_band_rows;
+          if (channels == 3)
+            cpu::zbuffer_band<3>(out.position, out.rows, mine, filter, zbuffer, in_colour, lut, out, r0, r1);
+          else
+            cpu::zbuffer_band<4>(out.position, out.rows, mine, filter, zbuffer, in_colour, lut, out, r0, r1);
         });
       });
-    }
-    if (filter) {
-      const ConstHostView zbuffer = as_const(detail::cpu_view(p.zbuffer));
-      cpu.submit("registration_resolve",
-                 [&cpu, zbuffer, in_colour, lut, out, dh, channels, colour, table = segment_table] {
-                   cpu.parallel_rows(dh, [&](int y0, int y1) {
-                     if (channels == 3)
-                       cpu::resolve_rows<3>(zbuffer, in_colour, lut, out, y0, y1);
-                     else
-                       cpu::resolve_rows<4>(zbuffer, in_colour, lut, out, y0, y1);
-                   });
-                 });
     }
     return;
   }
 #ifdef PARVIS_WITH_OPENCL
+  const int previous = p.current;
+  p.current = 1 - p.current;
+  const int now = p.current;
   auto& cl = detail::opencl_backend(p.ex);
   const cl::NDRange global(detail::round_up(static_cast<std::size_t>(p.dw), 64), static_cast<std::size_t>(p.dh));
   const cl::NDRange local(64, 1);
@@ -353,7 +354,7 @@ void Registration::submit(const Image& depth, const Image& colour, const DeviceL
             detail::cl_stride(colour), cl_int(channels), detail::cl_buffer(p.registered), detail::cl_buffer(table),
             cl_int(segment), cl_uint(s.shift0), cl_uint(s.shift1), cl_uint(s.shift2), cl_uint(s.bits12),
             cl_uint(s.bits2), detail::cl_buffer(p.class_mask));
-  if (p.keep_zbuffer) {
+  if (filter || p.keep_zbuffer) {
     cl.launch("registration_zbuffer", "registration", p.cl_options, "registration_zbuffer_clear", global, local,
               detail::cl_buffer(p.position[previous]), p.dw, p.dh, detail::cl_buffer(p.zbuffer), p.cw, p.ch);
     cl.launch("registration_zbuffer", "registration", p.cl_options, "registration_zbuffer_min", global, local,
@@ -390,8 +391,8 @@ const Image& Registration::class_mask() const {
   return plan_->class_mask;
 }
 const Image& Registration::zbuffer() const {
-  require(plan_->keep_zbuffer, "Registration::zbuffer", "options",
-          "have neither occlusion_filter nor zbuffer_output set, so no z-buffer is kept");
+  require(plan_->keep_zbuffer, "Registration::zbuffer", "options.zbuffer_output",
+          "is not set, so the plan keeps no colour-sized z-buffer");
   return plan_->zbuffer;
 }
 const CameraModel& Registration::model() const {

@@ -168,7 +168,7 @@ Result fetch_all(const parvis::Executor& ex, const Registration& reg) {
                                      static_cast<int>(parvis::bytes_per_pixel(reg.options().colour_format)));
   r.cloud = fetch<float>(ex, reg.point_cloud(), 3);
   r.classes = fetch<std::uint8_t>(ex, reg.class_mask());
-  if (reg.options().occlusion_filter || reg.options().zbuffer_output) r.zbuffer = fetch<float>(ex, reg.zbuffer());
+  if (reg.options().zbuffer_output) r.zbuffer = fetch<float>(ex, reg.zbuffer());
   return r;
 }
 
@@ -284,6 +284,11 @@ std::string model_name(const CameraModel& m) {
                           : "generic " + std::to_string(m.depth_width()) + "x" + std::to_string(m.depth_height());
 }
 
+// Half of the models keep the full z-buffer output, so both CPU paths see consecutive frames.
+bool keeps_zbuffer_in_frame_test(const CameraModel& m) {
+  return m.is_kinect_v2();
+}
+
 class RegistrationTest : public parvis_test::BackendTest {
  protected:
   bool exact() const { return GetParam() == "cpu"; }
@@ -365,7 +370,9 @@ TEST_P(RegistrationTest, ConsecutiveFramesDoNotSeeEachOther) {
   std::mt19937 rng(9);
   for (const CameraModel& model : models_under_test()) {
     const int w = model.depth_width(), h = model.depth_height();
-    Registration reg(ex(), model);
+    RegistrationOptions o;
+    o.zbuffer_output = keeps_zbuffer_in_frame_test(model);
+    Registration reg(ex(), model, o);
     const parvis::Image first_index = reg.colour_index();
     const auto colour = index_colour(model.colour_width(), model.colour_height(), 4);
     const std::vector<Scene> frames{box_on_wall(w, h, w / 4, h / 4, w / 3, h / 3),
@@ -384,7 +391,9 @@ TEST_P(RegistrationTest, ConsecutiveFramesDoNotSeeEachOther) {
 TEST_P(RegistrationTest, NearObjectKeepsItsColourAndHidesTheWallBehind) {
   const CameraModel model = CameraModel::kinect_v2_default();
   const int w = model.depth_width(), h = model.depth_height();
-  Registration reg(ex(), model);
+  RegistrationOptions with_zbuffer;
+  with_zbuffer.zbuffer_output = true;
+  Registration reg(ex(), model, with_zbuffer);
   const Scene scene = box_on_wall(w, h);
   const auto colour = index_colour(model.colour_width(), model.colour_height(), 4);
   reg.run(depth_image(ex(), scene, w, h, PixelFormat::f32),
@@ -422,6 +431,7 @@ TEST_P(RegistrationTest, NearObjectKeepsItsColourAndHidesTheWallBehind) {
     ASSERT_EQ(std::memcmp(&u.registered[4 * i], &colour[4 * static_cast<std::size_t>(u.index[i])], 4), 0);
   }
   EXPECT_THROW(unfiltered.zbuffer(), parvis::Error);
+  EXPECT_THROW(Registration(ex(), model).zbuffer(), parvis::Error);
 }
 
 TEST_P(RegistrationTest, PointCloudIsTheDirectBackProjection) {

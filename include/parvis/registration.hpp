@@ -26,7 +26,8 @@ struct RegistrationOptions {
   float max_depth_mm = 4500.0f;
   // Clear the colour of pixels hidden behind nearer ones (SPEC 1, "Occlusion filter").
   bool occlusion_filter = true;
-  // Keep the colour-sized z-buffer even without the filter (with the filter it is always kept).
+  // Also write the colour-sized z-buffer ("big depth"), with or without the filter. Off, the CPU
+  // backend keeps only a few cache-sized bands of it per thread, never a full one.
   bool zbuffer_output = false;
   // Format of the colour frames run() takes, and of registered_colour(): bgr8, rgb8 or bgrx8.
   PixelFormat colour_format = PixelFormat::bgrx8;
@@ -56,8 +57,8 @@ class Registration {
   const Image& registered_colour() const;
   const Image& point_cloud() const;
   const Image& class_mask() const;
-  // At colour size: f32 minimum depth of the 5x3 windows, +inf where none. Throws unless the
-  // filter is on or options().zbuffer_output is set.
+  // At colour size: f32 minimum depth of the 5x3 windows, +inf where none. Throws unless
+  // options().zbuffer_output is set.
   const Image& zbuffer() const;
 
   const CameraModel& model() const;

@@ -1,12 +1,14 @@
 #pragma once
-// CPU body of registration (SPEC section 1): the per-pixel tables, then per frame three passes
-// over row ranges of host memory, each usable alone:
+// CPU body of registration (SPEC section 1): the per-pixel tables, then per frame two passes over
+// row ranges of host memory, each usable alone:
 //   map_rows      depth rows:  sample, measurement test, undistorted depth, point cloud, colour
-//                              position and index (and, without the filter, colour + class mask);
-//   zbuffer_band  colour rows: clears the cells the previous frame wrote, then takes the minimum
-//                              of this frame's depths; a band of colour rows belongs to one thread,
-//                              so the minimum needs no atomics and has no races;
-//   resolve_rows  depth rows:  occlusion test, registered colour and class mask.
+//                              position and index; without the filter also the registered colour
+//                              and class mask, with it those of the pixels without a position;
+//   zbuffer_band  colour rows: the minimum of this frame's windows in a cache-sized buffer of the
+//                              band's rows, then the resolve (occlusion test, colour, class) of
+//                              the depth pixels whose y_c lies in the band. A band of colour rows
+//                              belongs to one thread and every depth pixel is resolved by exactly
+//                              one band, so nothing needs atomics and nothing races.
 // Every float expression is the SPEC's, in its order; the library compiles without contraction.
 
 #include <cmath>
@@ -195,10 +197,10 @@ inline void clear_colour(std::uint8_t* to) {
   std::memset(to, 0, Channels);
 }
 
-// Pass 1 over depth rows [y0, y1). Depth is std::uint16_t or float; Channels = 3 or 4 also writes
-// the registered colour and class mask (no occlusion filter), Channels = 0 leaves them to
-// resolve_rows.
-template <typename Depth, typename Projector, int Channels>
+// Pass 1 over depth rows [y0, y1). Depth is std::uint16_t or float, Channels 3 or 4. ColourNow
+// (no occlusion filter) writes every pixel's registered colour and class mask; otherwise only
+// those of pixels without a colour position, the rest being zbuffer_band's.
+template <typename Depth, typename Projector, int Channels, bool ColourNow>
 void map_rows(const ConstHostView& depth, const std::int32_t* sample, const Projector& project, const PinholeCamera& d,
               float z_min, float z_max, int colour_width, const ConstHostView& colour, const SegmentTable& lut,
               const RegistrationViews& out, int y0, int y1) {
@@ -245,13 +247,12 @@ void map_rows(const ConstHostView& depth, const std::int32_t* sample, const Proj
       } else {
         index[x] = -1;
       }
-      if constexpr (Channels > 0) {
-        std::uint8_t* to = registered + static_cast<std::size_t>(x) * Channels;
-        std::uint8_t cls = 0;
-        if (p != no_position)
-          cls = copy_colour<Channels>(colour, p, to, lut);
-        else
-          clear_colour<Channels>(to);
+      std::uint8_t* to = registered + static_cast<std::size_t>(x) * Channels;
+      if (p == no_position) {
+        clear_colour<Channels>(to);
+        if (classes) classes[x] = 0;
+      } else if constexpr (ColourNow) {
+        const std::uint8_t cls = copy_colour<Channels>(colour, p, to, lut);
         if (classes) classes[x] = cls;
       }
     }
@@ -259,75 +260,73 @@ void map_rows(const ConstHostView& depth, const std::int32_t* sample, const Proj
   }
 }
 
-// Applies `cell(row pointer, first column, end column)` to the part of every 5x3 window around
-// the positions of `position` that lies in colour rows [r0, r1). Only depth rows whose span
-// reaches the band are scanned.
-template <typename Cell>
-void for_windows_in_band(const std::int32_t* position, const RowSpan* rows, int depth_width, int depth_height,
-                         int colour_width, int r0, int r1, const Cell& cell) {
+// Calls visit(y, x, position) for every depth pixel whose colour row y_c lies in [lo, hi]; only
+// depth rows whose span reaches that range are scanned.
+template <typename Visit>
+void for_positions_in_rows(const std::int32_t* position, const RowSpan* rows, int depth_width, int depth_height, int lo,
+                           int hi, const Visit& visit) {
   for (int y = 0; y < depth_height; ++y) {
     const RowSpan span = rows[y];
-    if (span.hi < r0 - 1 || span.lo > r1) continue;  // windows reach rows yc-1 .. yc+1
+    if (span.hi < lo || span.lo > hi) continue;
     const std::int32_t* p = position + static_cast<std::size_t>(y) * static_cast<std::size_t>(depth_width);
     for (int x = 0; x < depth_width; ++x) {
       if (p[x] == no_position) continue;
       const int yc = position_y(p[x]);
-      if (yc < r0 - 1 || yc > r1) continue;
-      const int xc = position_x(p[x]);
-      const int u0 = xc - 2 < 0 ? 0 : xc - 2;
-      const int u1 = xc + 3 > colour_width ? colour_width : xc + 3;
-      const int v0 = yc - 1 < r0 ? r0 : yc - 1;
-      const int v1 = yc + 2 > r1 ? r1 : yc + 2;
-      for (int v = v0; v < v1; ++v) cell(v, u0, u1, y, x);
+      if (yc < lo || yc > hi) continue;
+      visit(y, x, p[x]);
     }
   }
 }
 
-// Pass 2 over colour rows [r0, r1): clears what the previous frame wrote there (its positions and
-// spans), then writes this frame's minima. The z-buffer is +inf everywhere else already.
-inline void zbuffer_band(const std::int32_t* previous_position, const RowSpan* previous_rows,
-                         const std::int32_t* position, const RowSpan* rows, const ConstHostView& undistorted,
-                         const HostView& zbuffer, int r0, int r1) {
-  const float inf = std::numeric_limits<float>::infinity();
-  const int dw = undistorted.width, dh = undistorted.height, cw = zbuffer.width;
-  for_windows_in_band(previous_position, previous_rows, dw, dh, cw, r0, r1, [&](int v, int u0, int u1, int, int) {
-    float* row = zbuffer.row_as<float>(v);
-    for (int u = u0; u < u1; ++u) row[u] = inf;
-  });
-  for_windows_in_band(position, rows, dw, dh, cw, r0, r1, [&](int v, int u0, int u1, int y, int x) {
-    const float z = undistorted.row_as<const float>(y)[x];
-    float* row = zbuffer.row_as<float>(v);
-    for (int u = u0; u < u1; ++u) row[u] = z < row[u] ? z : row[u];
-  });
-}
-
-// Pass 3 over depth rows [y0, y1): a pixel keeps its colour iff (z - zbuf(x_c, y_c)) / z <= 0.01f.
+// Pass 2 over colour rows [r0, r1): the band's z-buffer rows live in `scratch` (row v - r0 holds
+// colour row v; at least r1 - r0 rows of the colour width), a small per-thread buffer that stays
+// in cache, so a frame never streams a colour-sized z-buffer through memory. With `resolve` (the
+// filter) the band then decides the pixels whose own cell lies in it; with `zbuffer` non-empty
+// the band's rows are copied there (the optional z-buffer output).
 template <int Channels>
-void resolve_rows(const ConstHostView& zbuffer, const ConstHostView& colour, const SegmentTable& lut,
-                  const RegistrationViews& out, int y0, int y1) {
-  const int width = out.undistorted.width;
-  for (int y = y0; y < y1; ++y) {
-    const float* undistorted = out.undistorted.row_as<const float>(y);
-    const std::int32_t* position = out.position + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
-    std::uint8_t* registered = out.registered.row(y);
-    std::uint8_t* classes = lut.table ? out.class_mask.row(y) : nullptr;
-    for (int x = 0; x < width; ++x) {
-      const std::int32_t p = position[x];
-      std::uint8_t* to = registered + static_cast<std::size_t>(x) * Channels;
-      std::uint8_t cls = 0;
-      bool visible = false;
-      if (p != no_position) {
-        const float z = undistorted[x];
-        const float nearest = zbuffer.row_as<const float>(position_y(p))[position_x(p)];
-        visible = (z - nearest) / z <= 0.01f;
-      }
-      if (visible)
-        cls = copy_colour<Channels>(colour, p, to, lut);
-      else
-        clear_colour<Channels>(to);
-      if (classes) classes[x] = cls;
-    }
+void zbuffer_band(const std::int32_t* position, const RowSpan* rows, const HostView& scratch, bool resolve,
+                  const HostView& zbuffer, const ConstHostView& colour, const SegmentTable& lut,
+                  const RegistrationViews& out, int r0, int r1) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const int dw = out.undistorted.width, dh = out.undistorted.height, cw = scratch.width;
+  for (int v = r0; v < r1; ++v) {
+    float* row = scratch.row_as<float>(v - r0);
+    for (int u = 0; u < cw; ++u) row[u] = inf;
   }
+  // Windows reach rows y_c-1 .. y_c+1, so positions in rows r0-1 .. r1 touch the band.
+  for_positions_in_rows(position, rows, dw, dh, r0 - 1, r1, [&](int y, int x, std::int32_t p) {
+    const float z = out.undistorted.row_as<const float>(y)[x];
+    const int xc = position_x(p), yc = position_y(p);
+    const int u0 = xc - 2 < 0 ? 0 : xc - 2;
+    const int u1 = xc + 3 > cw ? cw : xc + 3;
+    const int v0 = yc - 1 < r0 ? r0 : yc - 1;
+    const int v1 = yc + 2 > r1 ? r1 : yc + 2;
+    for (int v = v0; v < v1; ++v) {
+      float* row = scratch.row_as<float>(v - r0) + u0;
+      if (u1 - u0 == 5) {
+        // The common, interior case: a fixed width the compiler unrolls.
+        for (int k = 0; k < 5; ++k) row[k] = z < row[k] ? z : row[k];
+      } else {
+        for (int k = 0; k < u1 - u0; ++k) row[k] = z < row[k] ? z : row[k];
+      }
+    }
+  });
+  if (zbuffer.data)
+    for (int v = r0; v < r1; ++v)
+      std::memcpy(zbuffer.row(v), scratch.row(v - r0), static_cast<std::size_t>(cw) * sizeof(float));
+  if (!resolve) return;
+  // The band's rows are final now: resolve the pixels whose own cell lies in them.
+  for_positions_in_rows(position, rows, dw, dh, r0, r1 - 1, [&](int y, int x, std::int32_t p) {
+    const float z = out.undistorted.row_as<const float>(y)[x];
+    const float nearest = scratch.row_as<const float>(position_y(p) - r0)[position_x(p)];
+    std::uint8_t* to = out.registered.row(y) + static_cast<std::size_t>(x) * Channels;
+    std::uint8_t cls = 0;
+    if ((z - nearest) / z <= 0.01f)
+      cls = copy_colour<Channels>(colour, p, to, lut);
+    else
+      clear_colour<Channels>(to);
+    if (lut.table) out.class_mask.row(y)[x] = cls;
+  });
 }
 
 }  // namespace parvis::cpu
