@@ -3,7 +3,8 @@
 // LUT class mask in the same pass); separate (filter, then lut_segment on the registered colour as
 // a second launch). Variants: both backends; reference = a straightforward single-threaded loop
 // over the same formulas and tables that clears the full colour-sized z-buffer every frame, the
-// way libfreenect2's Registration::apply does; memcpy of the bytes the outputs hold.
+// way libfreenect2's Registration::apply does; cpu_1thread = the CPU backend on one pool thread;
+// memcpy of the bytes the outputs hold.
 #include <algorithm>
 #include <limits>
 #include <random>
@@ -67,8 +68,14 @@ const char* name(Mode m) {
   return "";
 }
 
+// One pool thread: the algorithmic gain over the reference without the second core.
+const parvis::Executor& one_thread_executor() {
+  static const parvis::Executor ex = parvis::Executor::cpu(1);
+  return ex;
+}
+
 void bench_backend(benchmark::State& state, const std::string& backend, Mode mode) {
-  const auto& ex = parvis_bench::executor(backend);
+  const auto& ex = backend == "cpu_1thread" ? one_thread_executor() : parvis_bench::executor(backend);
   const auto depth_host = scene();
   const auto colour_host = colour_frame();
   const parvis::Image depth =
@@ -161,6 +168,9 @@ const bool registered = [] {
     for (const auto& backend : parvis_bench::backends())
       parvis_bench::add("registration/" + backend + size + name(mode),
                         [backend, mode](benchmark::State& s) { bench_backend(s, backend, mode); });
+    if (parvis_bench::backends().front() == "cpu")
+      parvis_bench::add("registration/cpu_1thread" + size + name(mode),
+                        [mode](benchmark::State& s) { bench_backend(s, "cpu_1thread", mode); });
     if (mode != Mode::separate)
       parvis_bench::add("registration/reference" + size + name(mode),
                         [mode](benchmark::State& s) { bench_reference(s, mode); });
