@@ -5,7 +5,9 @@ file(GLOB PARVIS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test
 file(GLOB PARVIS_OPENCL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_opencl_*.cpp)
 list(REMOVE_ITEM PARVIS_TEST_SOURCES ${PARVIS_OPENCL_TEST_SOURCES})
 add_executable(parvis_tests backends.cpp ${PARVIS_TEST_SOURCES})
-target_link_libraries(parvis_tests PRIVATE parvis::parvis GTest::gtest GTest::gtest_main parvis_warnings)
+# calib3d gives the tests cv::projectPoints, the peer of the generic camera model.
+find_package(OpenCV QUIET COMPONENTS calib3d)
+target_link_libraries(parvis_tests PRIVATE parvis::parvis GTest::gtest GTest::gtest_main parvis_warnings opencv_calib3d)
 target_include_directories(parvis_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/oracles)
 if(PARVIS_WITH_OPENCL)
   # White-box tests of the OpenCL glue read the private headers of src/.

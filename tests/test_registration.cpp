@@ -5,7 +5,7 @@
 // Independent checks: the generic model against cv::projectPoints with the real iai_kinect2
 // calibrations, the point cloud against direct back-projection in double, and the fused class
 // mask against lut_segment on the registered colour.
-#include <dlfcn.h>
+#include <opencv2/calib3d.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -467,22 +467,8 @@ TEST_P(RegistrationTest, PointCloudIsTheDirectBackProjection) {
 }
 
 #ifdef PARVIS_DATA_DIR
-// cv::projectPoints lives in opencv_calib3d, which the test target does not link (its CMakeLists
-// is shared), so it is bound at run time from the installed library; failing to find it fails.
-using ProjectPoints = void (*)(cv::InputArray, cv::InputArray, cv::InputArray, cv::InputArray, cv::InputArray,
-                               cv::OutputArray, cv::OutputArray, double);
-ProjectPoints cv_project_points() {
-  void* library = dlopen("libopencv_calib3d.so.406", RTLD_NOW | RTLD_LOCAL);
-  if (!library) library = dlopen("libopencv_calib3d.so", RTLD_NOW | RTLD_LOCAL);
-  if (!library) return nullptr;
-  return reinterpret_cast<ProjectPoints>(
-      dlsym(library, "_ZN2cv13projectPointsERKNS_11_InputArrayES2_S2_S2_S2_RKNS_12_OutputArrayES5_d"));
-}
-
 // SPEC 1b's colour position against OpenCV's own projection (double), with the real calibrations.
 TEST_P(RegistrationTest, GenericModelAgreesWithCvProjectPoints) {
-  const ProjectPoints project_points = cv_project_points();
-  ASSERT_NE(project_points, nullptr) << "cannot load cv::projectPoints from libopencv_calib3d";
   std::mt19937 rng(17);
   for (const char* serial : {"196605135147", "299150235147"}) {
     const GenericRgbdRig rig =
@@ -517,7 +503,7 @@ TEST_P(RegistrationTest, GenericModelAgreesWithCvProjectPoints) {
       const cv::Matx33d K(rig.colour.fx, 0, rig.colour.cx, 0, rig.colour.fy, rig.colour.cy, 0, 0, 1);
       const cv::Vec<double, 5> D(rig.colour.k1, rig.colour.k2, rig.colour.p1, rig.colour.p2, rig.colour.k3);
       std::vector<cv::Point2d> projected;
-      project_points(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, projected, cv::noArray(), 0.0);
+      cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, projected);
       std::size_t valid = 0, differ = 0, far = 0;
       for (std::size_t k = 0; k < points.size(); ++k) {
         const double u = projected[k].x + 0.5, v = projected[k].y + 0.5;
