@@ -1,84 +1,165 @@
-// The README's main job until the detection pipelines land: renders a small field scene itself
-// (green carpet, white lines, an orange ball), builds a LUT from HSV boxes, segments the picture
-// on the chosen backend and writes the class mask as a PNG.
+// The README's main job: renders the built-in default scene (or reads a real frame), runs both
+// detection pipelines on the chosen backend, prints the detections and the per-stage timings, and
+// writes detections.json and debug.png.
 //
-//   parvis_demo [--backend cpu|opencl|auto] [--out DIR]
+//   parvis_demo [--backend cpu|opencl|auto] [--out DIR] [--config pipeline.yaml] [--scene scene.yaml]
+//               [--depth depth.png|.exr --colour colour.png --camera kinect_params.txt|iai_calib_folder
+//                --lut table.lut --pose x,y,height,yaw,pitch,roll]
 #include <cstdio>
-#include <cstring>
+#include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include <sys/stat.h>
 
+#include "parvis/debug_view.hpp"
 #include "parvis/error.hpp"
-#include "parvis/lut_segment.hpp"
+#include "parvis/opencv.hpp"
+#include "parvis/perception.hpp"
+#include "parvis/pose.hpp"
+#include "parvis/sim/renderer.hpp"
+#include "scene_lut.hpp"
 
 namespace {
 
-cv::Mat field_scene() {
-  cv::Mat image(1080, 1920, CV_8UC3, cv::Scalar(40, 140, 40));  // BGR carpet green
-  for (int x = 0; x < image.cols; x += 97)                       // carpet texture stripes
-    cv::rectangle(image, {x, 0, 40, image.rows}, cv::Scalar(35, 128, 36), cv::FILLED);
-  cv::line(image, {0, 700}, {1920, 640}, cv::Scalar(235, 235, 235), 18);
-  cv::circle(image, {960, 640}, 260, cv::Scalar(235, 235, 235), 14);
-  cv::circle(image, {1300, 560}, 70, cv::Scalar(20, 110, 245), cv::FILLED);  // orange ball
-  cv::circle(image, {1280, 540}, 25, cv::Scalar(90, 170, 255), cv::FILLED);  // highlight
-  return image;
+struct Arguments {
+  std::string backend = "auto", out = ".", config, scene, depth, colour, camera, lut, pose;
+};
+
+bool parse(int argc, char** argv, Arguments& a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    std::string* slot = key == "--backend"  ? &a.backend
+                        : key == "--out"    ? &a.out
+                        : key == "--config" ? &a.config
+                        : key == "--scene"  ? &a.scene
+                        : key == "--depth"  ? &a.depth
+                        : key == "--colour" ? &a.colour
+                        : key == "--camera" ? &a.camera
+                        : key == "--lut"    ? &a.lut
+                        : key == "--pose"   ? &a.pose
+                                            : nullptr;
+    if (!slot || i + 1 >= argc) return false;
+    *slot = argv[++i];
+  }
+  return true;
+}
+
+Eigen::Isometry3f parse_pose(const std::string& text) {
+  float v[6];
+  if (std::sscanf(text.c_str(), "%f,%f,%f,%f,%f,%f", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]) != 6)
+    parvis::detail::throw_error("--pose: expected x,y,height,yaw,pitch,roll (mm and radians), got '" + text + "'");
+  return parvis::robot_from_camera(v[0], v[1], v[2], v[3], v[4], v[5]);
+}
+
+parvis::CameraModel load_camera(const std::string& path) {
+  struct stat info {};
+  if (stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) return parvis::GenericRgbdRig::load_iai_kinect2(path);
+  return parvis::KinectV2Params::load(path);
+}
+
+nlohmann::json to_json(const parvis::Detections& d) {
+  nlohmann::json out;
+  out["balls"] = nlohmann::json::array();
+  for (const auto& b : d.balls)
+    out["balls"].push_back({{"pixel", {b.pixel.x(), b.pixel.y()}},
+                            {"camera_mm", {b.camera.x(), b.camera.y(), b.camera.z()}},
+                            {"robot_mm", {b.robot.x(), b.robot.y(), b.robot.z()}},
+                            {"height_mm", b.height},
+                            {"in_air", b.in_air},
+                            {"above_camera", b.above_camera},
+                            {"pixels", b.pixels},
+                            {"points", b.points},
+                            {"score", b.score}});
+  out["obstacles"] = nlohmann::json::array();
+  for (const auto& o : d.obstacles)
+    out["obstacles"].push_back({{"position_mm", {o.position.x(), o.position.y()}},
+                                {"extent_mm", {o.extent.x(), o.extent.y()}},
+                                {"class", parvis::to_string(o.kind)},
+                                {"cells", o.cells},
+                                {"points", o.points}});
+  out["stages_ms"] = nlohmann::json::array();
+  for (const auto& s : d.stages) out["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.milliseconds}});
+  return out;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string backend = "auto", out = ".";
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if ((arg == "--backend" || arg == "--out") && i + 1 < argc) {
-      (arg == "--backend" ? backend : out) = argv[++i];
-    } else {
-      std::fprintf(stderr, "usage: %s [--backend cpu|opencl|auto] [--out DIR]\n", argv[0]);
-      return 2;
-    }
+  Arguments args;
+  if (!parse(argc, argv, args)) {
+    std::fprintf(stderr,
+                 "usage: %s [--backend cpu|opencl|auto] [--out DIR] [--config pipeline.yaml] [--scene scene.yaml]\n"
+                 "          [--depth depth.png --colour colour.png --camera params.txt|calib_dir --lut table.lut\n"
+                 "           --pose x,y,height,yaw,pitch,roll]\n",
+                 argv[0]);
+    return 2;
   }
   try {
-    const parvis::Executor ex(backend);
+    const parvis::Executor ex(args.backend);
     std::printf("backend: %s\n", ex.description().c_str());
+    parvis::PerceptionConfig config =
+        args.config.empty() ? parvis::PerceptionConfig{} : parvis::PerceptionConfig::load(args.config);
+    const parvis::Lut lut = args.lut.empty() ? parvis_examples::scene_lut() : parvis::Lut::load(args.lut);
 
-    parvis::Lut lut;  // BGR, 6/6/6 bits
-    lut.add_hsv_class("ball", {{0, 22, 120, 255, 100, 255}});
-    lut.add_hsv_class("field", {{40, 80, 80, 255, 60, 255}});
-    lut.add_hsv_class("line", {{0, 179, 0, 40, 190, 255}});
-    const parvis::DeviceLut device_lut(ex, lut);
-
-    cv::Mat scene = field_scene();
-    const parvis::Image colour = ex.upload({scene.data, scene.cols, scene.rows, scene.step[0], parvis::PixelFormat::bgr8});
-    const parvis::Image classes = ex.allocate(scene.cols, scene.rows, parvis::PixelFormat::u8);
-    ex.warm_up();
-    ex.set_profiling(true);
-    parvis::lut_segment(ex, colour, device_lut, classes);
-    cv::Mat mask(scene.rows, scene.cols, CV_8UC1);
-    ex.download(classes, {mask.data, mask.cols, mask.rows, mask.step[0], parvis::PixelFormat::u8});
-    for (const auto& t : ex.take_timings()) std::printf("stage %-12s %.3f ms\n", t.stage.c_str(), t.milliseconds);
-
-    // One colour per class for the picture; counts per class for the console.
-    const cv::Vec3b paint[3] = {{0, 128, 255}, {0, 160, 0}, {255, 255, 255}};
-    cv::Mat picture(scene.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-    int counts[3] = {0, 0, 0};
-    for (int y = 0; y < mask.rows; ++y)
-      for (int x = 0; x < mask.cols; ++x)
-        for (int k = 0; k < 3; ++k)
-          if (mask.at<std::uint8_t>(y, x) & (1 << k)) {
-            picture.at<cv::Vec3b>(y, x) = paint[k];
-            ++counts[k];
-            break;
-          }
-    for (int k = 0; k < 3; ++k)
-      std::printf("class %-6s %8d pixels\n", lut.class_names()[static_cast<std::size_t>(k)].c_str(), counts[k]);
-    const std::string scene_path = out + "/scene.png", mask_path = out + "/class_mask.png";
-    if (!cv::imwrite(scene_path, scene) || !cv::imwrite(mask_path, picture)) {
-      std::fprintf(stderr, "error: cannot write into %s\n", out.c_str());
-      return 1;
+    cv::Mat depth, colour;
+    std::unique_ptr<parvis::CameraModel> model;
+    Eigen::Isometry3f pose;
+    if (!args.depth.empty()) {
+      // A real frame: 16-bit PNG in mm or a float image, a colour image, the camera's parameters.
+      if (args.colour.empty() || args.camera.empty())
+        parvis::detail::throw_error("--depth needs --colour and --camera too");
+      depth = cv::imread(args.depth, cv::IMREAD_UNCHANGED);
+      colour = cv::imread(args.colour, cv::IMREAD_COLOR);
+      if (depth.empty() || colour.empty())
+        parvis::detail::throw_error("cannot read " + args.depth + " or " + args.colour);
+      if (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)
+        parvis::detail::throw_error(args.depth + ": depth must be 16-bit (mm) or 32-bit float");
+      model = std::make_unique<parvis::CameraModel>(load_camera(args.camera));
+      pose = args.pose.empty() ? parvis::robot_from_camera(0, 0, 700, 0, 0.26f, 0) : parse_pose(args.pose);
+      std::printf("input: %s + %s\n", args.depth.c_str(), args.colour.c_str());
+    } else {
+      const parvis::sim::Scene scene =
+          args.scene.empty() ? parvis::sim::default_scene() : parvis::sim::load_scene(args.scene);
+      const parvis::sim::Renderer renderer;
+      const parvis::sim::Frame frame = renderer.render(scene, 0);
+      depth = frame.depth;
+      colour = frame.colour;
+      model = std::make_unique<parvis::CameraModel>(parvis::sim::camera_model(renderer.rig()));
+      pose = frame.robot_from_depth;
+      std::printf("input: %s scene, %zu objects\n", args.scene.empty() ? "built-in default" : args.scene.c_str(),
+                  scene.objects.size());
+      for (const auto& o : frame.objects)
+        std::printf("  truth %-14s %-7s robot frame (%6.0f, %6.0f, %5.0f) mm\n", o.name.c_str(),
+                    parvis::sim::to_string(o.type), o.centre_robot.x(), o.centre_robot.y(), o.centre_robot.z());
     }
-    std::printf("wrote %s and %s\n", scene_path.c_str(), mask_path.c_str());
+    config.registration.colour_format = parvis::PixelFormat::bgr8;
+    parvis::Perception perception(ex, *model, lut, pose, config);
+    ex.warm_up();
+    perception.process(parvis::host_view(depth), parvis::host_view(colour));  // first frame pays first touches
+    const parvis::Detections detections = perception.process(parvis::host_view(depth), parvis::host_view(colour));
+
+    for (const auto& b : detections.balls)
+      std::printf("ball      robot frame (%6.0f, %6.0f, %5.0f) mm  %s%s %lld px  score %.2f\n", b.robot.x(),
+                  b.robot.y(), b.robot.z(), b.in_air ? "in the air" : "on the ground",
+                  b.above_camera ? ", above the camera" : "", static_cast<long long>(b.pixels), b.score);
+    for (const auto& o : detections.obstacles)
+      std::printf("obstacle  robot frame (%6.0f, %6.0f) mm  %-13s extent %4.0f x %4.0f mm  %lld points\n",
+                  o.position.x(), o.position.y(), parvis::to_string(o.kind), o.extent.x(), o.extent.y(),
+                  static_cast<long long>(o.points));
+    double total = 0;
+    for (const auto& s : detections.stages) {
+      std::printf("stage %-22s %7.3f ms\n", s.stage.c_str(), s.milliseconds);
+      total += s.milliseconds;
+    }
+    std::printf("stages total %.3f ms\n", total);
+
+    const std::string json_path = args.out + "/detections.json", png_path = args.out + "/debug.png";
+    std::ofstream(json_path) << to_json(detections).dump(2) << "\n";
+    if (!cv::imwrite(png_path, parvis::debug_panel(perception, detections)))
+      parvis::detail::throw_error("cannot write " + png_path);
+    std::printf("wrote %s and %s\n", json_path.c_str(), png_path.c_str());
   } catch (const parvis::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

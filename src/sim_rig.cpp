@@ -1,9 +1,12 @@
 // Camera rigs of the simulator and the distortion model's inverse (docs/simulator.md).
+#include <algorithm>
+#include <iterator>
 #include <cmath>
 
 #include <Eigen/Dense>
 
 #include "parvis/sim/rig.hpp"
+#include "parvis/error.hpp"
 
 namespace parvis::sim {
 
@@ -124,6 +127,25 @@ void undistort_normalised(const PinholeCamera& c, float xd_f, float yd_f, float&
   }
   u_out = static_cast<float>(u);
   v_out = static_cast<float>(v);
+}
+
+GenericRgbdRig to_generic_rig(const Rig& rig) {
+  detail::require(!rig.mirrored, "sim::to_generic_rig", "rig",
+                  "is mirrored (Kinect v2 native orientation); use camera_model(), which gives the factory model");
+  GenericRgbdRig out;
+  out.depth = rig.depth;
+  out.colour = rig.colour;
+  std::copy(std::begin(rig.R), std::end(rig.R), out.rotation.begin());
+  std::copy(std::begin(rig.t), std::end(rig.t), out.translation_mm.begin());
+  out.validate("sim::to_generic_rig");
+  return out;
+}
+
+CameraModel camera_model(const Rig& rig) {
+  // The mirrored rig is the pinhole fit of the compiled-in factory parameters: registering its
+  // frames with the factory model itself exercises SPEC 1a end to end.
+  if (rig.mirrored) return CameraModel::kinect_v2_default();
+  return CameraModel(to_generic_rig(rig));
 }
 
 }  // namespace parvis::sim

@@ -4,6 +4,8 @@
 #include "parvis/error.hpp"
 #include "parvis/sim/scene.hpp"
 
+#include "parvis/pose.hpp"
+
 namespace parvis::sim {
 
 const char* to_string(ObjectClass type) {
@@ -26,23 +28,8 @@ ObjectClass object_class_from_string(const std::string& text) {
   detail::throw_error("sim: object type '" + text + "' is not one of ball, robot, person, clutter");
 }
 
-Eigen::Isometry3f camera_pose(float x, float y, float height, float yaw, float pitch, float roll) {
-  // Columns: the optical X (right), Y (down) and Z (forward) axes of an unrotated camera, in the
-  // robot frame (x forward, y left, z up).
-  Eigen::Matrix3f optical_to_robot;
-  optical_to_robot << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
-  // Rotation about the robot's y axis by +pitch turns x (forward) towards -z: positive looks down.
-  pose.linear() =
-      (Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()) * Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitY()))
-          .toRotationMatrix() *
-      optical_to_robot * Eigen::AngleAxisf(roll, Eigen::Vector3f::UnitZ()).toRotationMatrix();
-  pose.translation() = Eigen::Vector3f(x, y, height);
-  return pose;
-}
-
 Eigen::Isometry3f camera_pose(const CameraMount& m) {
-  return camera_pose(m.x, m.y, m.height, m.yaw, m.pitch, m.roll);
+  return robot_from_camera(m.x, m.y, m.height, m.yaw, m.pitch, m.roll);
 }
 
 Eigen::Isometry3f field_from_robot(const Observer& o) {

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "parvis/pose.hpp"
+
 #include "parvis/error.hpp"
 #include "parvis/sim/renderer.hpp"
 #include "registration_oracle.hpp"
@@ -65,15 +67,15 @@ TEST(SimRig, UndistortInvertsTheSpecDistortion) {
 
 TEST(SimRig, CameraPoseFollowsSpecZero) {
   // Unrotated: optical Z = robot x, optical X = robot -y, optical Y = robot -z.
-  const Eigen::Isometry3f level = camera_pose(10, 20, 700, 0, 0, 0);
+  const Eigen::Isometry3f level = parvis::robot_from_camera(10, 20, 700, 0, 0, 0);
   EXPECT_TRUE(level.linear().col(2).isApprox(Eigen::Vector3f(1, 0, 0)));
   EXPECT_TRUE(level.linear().col(0).isApprox(Eigen::Vector3f(0, -1, 0)));
   EXPECT_TRUE(level.linear().col(1).isApprox(Eigen::Vector3f(0, 0, -1)));
   EXPECT_TRUE(level.translation().isApprox(Eigen::Vector3f(10, 20, 700)));
   // Positive pitch looks down; positive yaw turns left.
-  EXPECT_LT(camera_pose(0, 0, 700, 0, 0.3f, 0).linear()(2, 2), -0.29f);
-  EXPECT_GT(camera_pose(0, 0, 700, 0.3f, 0, 0).linear()(1, 2), 0.29f);
-  EXPECT_NEAR(camera_pose(0, 0, 700, 0.2f, 0.3f, 0.1f).linear().determinant(), 1.0f, 1e-5f);
+  EXPECT_LT(parvis::robot_from_camera(0, 0, 700, 0, 0.3f, 0).linear()(2, 2), -0.29f);
+  EXPECT_GT(parvis::robot_from_camera(0, 0, 700, 0.3f, 0, 0).linear()(1, 2), 0.29f);
+  EXPECT_NEAR(parvis::robot_from_camera(0, 0, 700, 0.2f, 0.3f, 0.1f).linear().determinant(), 1.0f, 1e-5f);
 }
 
 TEST(SimGeometry, GroundPlaneDepthMatchesAnalyticValues) {

@@ -3,13 +3,12 @@
 // Brown-Conrady distortion, and the rigid transform colour <- depth. Field names follow SPEC 1b so
 // that a rig converts field by field into the library's camera model.
 
+#include "parvis/camera_model.hpp"
+
 namespace parvis::sim {
 
-struct PinholeCamera {
-  int width = 0, height = 0;
-  float fx = 0, fy = 0, cx = 0, cy = 0;
-  float k1 = 0, k2 = 0, k3 = 0, p1 = 0, p2 = 0;
-};
+// The library's camera type: a rig converts field by field into the registration model.
+using PinholeCamera = parvis::PinholeCamera;
 
 struct Rig {
   PinholeCamera depth, colour;
@@ -35,5 +34,10 @@ void distort_normalised(const PinholeCamera& camera, float u, float v, float& xd
 // The inverse, by Newton iterations on the forward model; exact to about 1e-7 for Kinect-sized
 // distortion inside the image.
 void undistort_normalised(const PinholeCamera& camera, float xd, float yd, float& u, float& v);
+
+// The registration model of a rig: the same cameras and transform as a parvis::GenericRgbdRig
+// (an unmirrored rig), or the compiled-in Kinect v2 factory model for Rig::kinect_v2().
+GenericRgbdRig to_generic_rig(const Rig& rig);
+CameraModel camera_model(const Rig& rig);
 
 }  // namespace parvis::sim

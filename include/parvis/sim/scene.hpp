@@ -75,8 +75,7 @@ struct Scene {
   std::vector<Object> objects;
 };
 
-// robot <- depth camera (optical frame) from a mount; the helper SPEC 0 describes.
-Eigen::Isometry3f camera_pose(float x, float y, float height, float yaw, float pitch, float roll);
+// robot <- depth camera (optical frame) from a mount, through parvis::robot_from_camera (SPEC 0).
 Eigen::Isometry3f camera_pose(const CameraMount& mount);
 // field <- robot.
 Eigen::Isometry3f field_from_robot(const Observer& observer);

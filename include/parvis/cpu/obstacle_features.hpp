@@ -1,0 +1,31 @@
+#pragma once
+// CPU body of the obstacle cell features, rows [y0, y1).
+#include <cstdint>
+#include <vector>
+
+#include "parvis/host_view.hpp"
+
+namespace parvis::cpu {
+
+inline void obstacle_features_rows(const std::vector<ConstHostView>& bands, const ConstHostView& classes,
+                                   const HostView& weighted, const HostView& kinds, int y0, int y1) {
+  for (int y = y0; y < y1; ++y) {
+    const std::uint8_t* c = classes.row(y);
+    float* w = weighted.row_as<float>(y);
+    float* k = kinds.row_as<float>(y);
+    for (int x = 0; x < classes.width; ++x) {
+      std::uint32_t points = 0;
+      for (const auto& band : bands) points += band.row_as<const std::uint32_t>(y)[x];
+      // Counts beyond 2^24 / width would lose exactness in float; a 50 mm cell never holds that many.
+      const auto p = static_cast<float>(points);
+      w[3 * x] = p * static_cast<float>(x);
+      w[3 * x + 1] = p * static_cast<float>(y);
+      w[3 * x + 2] = p;
+      k[3 * x] = c[x] == 2 ? 1.0f : 0.0f;
+      k[3 * x + 1] = c[x] == 3 ? 1.0f : 0.0f;
+      k[3 * x + 2] = c[x] == 1 ? 1.0f : 0.0f;
+    }
+  }
+}
+
+}  // namespace parvis::cpu

@@ -1,0 +1,68 @@
+#pragma once
+// Both detection pipelines on one executor over one frame (SPEC 9): registration with the LUT
+// fused in computes the point cloud once; the ball pipeline reads its class mask and cloud, the
+// obstacle pipeline the same cloud. Intermediate data stays on the device; only detections (and,
+// on request, debug pictures) come back.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "parvis/ball_detector.hpp"
+#include "parvis/camera_model.hpp"
+#include "parvis/lut_segment.hpp"
+#include "parvis/obstacle_detector.hpp"
+#include "parvis/registration.hpp"
+
+namespace parvis {
+
+struct PerceptionConfig {
+  // The pipelines look as far as the paper's experiments (7.4 m), beyond SPEC 1's 4.5 m default.
+  RegistrationOptions registration{500.0f, 8000.0f, true, false, PixelFormat::bgr8};
+  std::vector<std::string> ball_classes{"ball"};  // LUT class names that are ball colour
+  BallDetectorConfig ball;                        // its class_bits are set from ball_classes
+  ObstacleDetectorConfig obstacles;
+  bool profile = true;  // per-stage timings in every Detections
+
+  // YAML (or JSON) through cv::FileStorage with the sections registration, ball, obstacles and the
+  // key profile; every key optional, unknown keys and out-of-range values are errors naming them.
+  // docs/pipelines.md lists the keys.
+  static PerceptionConfig parse(const std::string& text, const std::string& source = "config");
+  static PerceptionConfig load(const std::string& path);
+};
+
+class Perception {
+ public:
+  Perception(const Executor& executor, const CameraModel& model, const Lut& lut,
+             const Eigen::Isometry3f& robot_from_camera, PerceptionConfig config = {});
+
+  // depth: u16 or f32 mm at the depth camera's size; colour: config.registration.colour_format at
+  // the colour camera's size; both Images on this executor (wrap host memory to avoid copies).
+  Detections process(const Image& depth, const Image& colour);
+  // The same from host memory: copied into device images the plan owns (no allocation per frame).
+  Detections process(const ConstHostView& depth, const ConstHostView& colour);
+
+  void set_pose(const Eigen::Isometry3f& robot_from_camera);
+  const Eigen::Isometry3f& pose() const { return pose_; }
+  const Executor& executor() const { return executor_; }
+  const PerceptionConfig& config() const { return config_; }
+  const Lut& lut() const { return lut_; }
+  const Registration& registration() const { return registration_; }
+  const BallDetector& ball_detector() const { return balls_; }
+  const ObstacleDetector& obstacle_detector() const { return obstacles_; }
+
+ private:
+  Executor executor_;
+  PerceptionConfig config_;
+  Lut lut_;
+  DeviceLut device_lut_;
+  Eigen::Isometry3f pose_;
+  Registration registration_;
+  BallDetector balls_;
+  ObstacleDetector obstacles_;
+  Image depth_upload_, colour_upload_;
+};
+
+}  // namespace parvis

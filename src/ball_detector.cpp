@@ -1,0 +1,94 @@
+// The ball pipeline after registration (parvis/ball_detector.hpp).
+#include "parvis/ball_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "parvis/error.hpp"
+#include "parvis/select_classes.hpp"
+
+namespace parvis {
+
+using detail::require;
+
+namespace {
+
+void validate(const BallDetectorConfig& c) {
+  const char* fn = "BallDetector";
+  require(c.class_bits != 0, fn, "config.class_bits", "selects no LUT class");
+  require(std::isfinite(c.diameter_mm) && c.diameter_mm > 0, fn, "config.diameter_mm", "must be finite and > 0");
+  require(c.min_pixels >= 1, fn, "config.min_pixels", "must be >= 1");
+  require(std::isfinite(c.min_area_ratio) && std::isfinite(c.max_area_ratio) && c.min_area_ratio >= 0 &&
+              c.min_area_ratio <= c.max_area_ratio,
+          fn, "config.min_area_ratio", "and max_area_ratio must be finite with 0 <= min <= max");
+  require(std::isfinite(c.in_air_margin_mm) && c.in_air_margin_mm >= 0, fn, "config.in_air_margin_mm",
+          "must be finite and >= 0");
+  require(c.max_balls >= 1, fn, "config.max_balls", "must be >= 1");
+  for (const auto& step : c.morphology)
+    require(step.threshold >= 1 && step.threshold <= 8, fn, "config.morphology", "thresholds must be 1..8");
+}
+
+}  // namespace
+
+BallDetector::BallDetector(const Executor& executor, int width, int height, float focal_px, BallDetectorConfig config)
+    : executor_(executor),
+      focal_px_(focal_px),
+      config_((validate(config), std::move(config))),
+      selected_(executor.allocate(width, height, PixelFormat::u8)),
+      morphed_(executor.allocate(width, height, PixelFormat::u8)),
+      labels_(executor.allocate(width, height, PixelFormat::s32)),
+      morphology_(config_.morphology),
+      ccl_(executor, width, height, CclOptions{config_.connectivity, LabelNumbering::canonical}),
+      regions_(executor, width, height) {
+  require(std::isfinite(focal_px) && focal_px > 0, "BallDetector", "focal_px", "must be finite and > 0");
+}
+
+std::vector<BallDetection> BallDetector::detect(const Image& class_mask, const Image& cloud,
+                                                const Eigen::Isometry3f& robot_from_camera) {
+  select_classes(executor_, class_mask, config_.class_bits, selected_);
+  if (config_.morphology.empty()) {
+    ccl_.label(selected_, labels_);
+  } else {
+    morphology_.run(executor_, selected_, morphed_);
+    ccl_.label(morphed_, labels_);
+  }
+  const std::vector<Region>& regions = regions_.compute(labels_, &cloud, config_.min_pixels);
+
+  const float radius = 0.5f * config_.diameter_mm;
+  const float camera_height = robot_from_camera.translation().z();
+  std::vector<BallDetection> balls;
+  for (const Region& r : regions) {
+    if (r.valid_points == 0) continue;
+    const Eigen::Vector3f mean(static_cast<float>(r.centroid_X), static_cast<float>(r.centroid_Y),
+                               static_cast<float>(r.centroid_Z));
+    const float range = mean.norm();
+    if (!(range > 0)) continue;
+    // Pixels sample the visible cap uniformly in image area, whose mean depth lies 2r/3 in front of
+    // the centre (for a sphere seen from afar); push the mean back along the line of sight.
+    const Eigen::Vector3f centre = mean * ((range + 2.0f * radius / 3.0f) / range);
+    const float expected =
+        static_cast<float>(M_PI) * (focal_px_ * radius / centre.z()) * (focal_px_ * radius / centre.z());
+    const float ratio = static_cast<float>(r.count) / expected;
+    if (!(centre.z() > 0) || ratio < config_.min_area_ratio || ratio > config_.max_area_ratio) continue;
+    BallDetection ball;
+    ball.label = r.label;
+    ball.pixel = {r.centroid_x, r.centroid_y};
+    ball.pixels = r.count;
+    ball.points = r.valid_points;
+    ball.camera = centre;
+    ball.robot = robot_from_camera * centre;
+    ball.height = ball.robot.z();
+    ball.in_air = ball.height - radius > config_.in_air_margin_mm;
+    ball.above_camera = ball.height > camera_height;
+    ball.expected_pixels = expected;
+    ball.score = ratio <= 1.0f ? ratio : 1.0f / ratio;
+    balls.push_back(ball);
+  }
+  std::stable_sort(balls.begin(), balls.end(),
+                   [](const BallDetection& a, const BallDetection& b) { return a.score > b.score; });
+  if (balls.size() > static_cast<std::size_t>(config_.max_balls))
+    balls.resize(static_cast<std::size_t>(config_.max_balls));
+  return balls;
+}
+
+}  // namespace parvis

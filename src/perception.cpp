@@ -1,0 +1,79 @@
+// Both pipelines over one frame (parvis/perception.hpp).
+#include "parvis/perception.hpp"
+
+#include "backend_impl.hpp"
+#include <algorithm>
+
+#include "parvis/error.hpp"
+
+namespace parvis {
+
+using detail::require;
+
+namespace {
+
+std::uint8_t class_bits_of(const Lut& lut, const std::vector<std::string>& names) {
+  require(!names.empty(), "Perception", "config.ball_classes", "is empty");
+  std::uint8_t bits = 0;
+  for (const auto& name : names) {
+    const auto& known = lut.class_names();
+    const bool found = std::find(known.begin(), known.end(), name) != known.end();
+    require(found, "Perception", "config.ball_classes", "names '" + name + "', which the LUT does not have");
+    bits = static_cast<std::uint8_t>(bits | (1u << lut.class_index(name)));
+  }
+  return bits;
+}
+
+BallDetectorConfig with_bits(BallDetectorConfig ball, std::uint8_t bits) {
+  ball.class_bits = bits;
+  return ball;
+}
+
+}  // namespace
+
+Perception::Perception(const Executor& executor, const CameraModel& model, const Lut& lut,
+                       const Eigen::Isometry3f& robot_from_camera, PerceptionConfig config)
+    : executor_(executor),
+      config_(std::move(config)),
+      lut_(lut),
+      device_lut_(executor, lut),
+      pose_(robot_from_camera),
+      registration_(executor, model, config_.registration),
+      balls_(executor, model.depth_width(), model.depth_height(), model.depth_camera().fx,
+             with_bits(config_.ball, class_bits_of(lut, config_.ball_classes))),
+      obstacles_(executor, config_.obstacles) {
+  config_.ball = balls_.config();
+  require(format_matches_order(config_.registration.colour_format, lut.order()), "Perception", "lut",
+          std::string("was built for ") + (lut.order() == ChannelOrder::bgr ? "BGR" : "RGB") +
+              " but the colour format is " + to_string(config_.registration.colour_format));
+  set_pose(robot_from_camera);
+  if (config_.profile) executor_.set_profiling(true);
+}
+
+void Perception::set_pose(const Eigen::Isometry3f& robot_from_camera) {
+  require(robot_from_camera.matrix().allFinite(), "Perception", "robot_from_camera", "has non-finite entries");
+  pose_ = robot_from_camera;
+}
+
+Detections Perception::process(const Image& depth, const Image& colour) {
+  registration_.run(depth, colour, device_lut_);
+  Detections out;
+  out.balls = balls_.detect(registration_.class_mask(), registration_.point_cloud(), pose_);
+  out.obstacles = obstacles_.detect(registration_.point_cloud(), pose_);
+  if (config_.profile) out.stages = executor_.take_timings();
+  return out;
+}
+
+Detections Perception::process(const ConstHostView& depth, const ConstHostView& colour) {
+  if (depth_upload_.empty() || depth_upload_.width() != depth.width || depth_upload_.height() != depth.height ||
+      depth_upload_.format() != depth.format)
+    depth_upload_ = executor_.allocate(depth.width, depth.height, depth.format);
+  if (colour_upload_.empty() || colour_upload_.width() != colour.width || colour_upload_.height() != colour.height ||
+      colour_upload_.format() != colour.format)
+    colour_upload_ = executor_.allocate(colour.width, colour.height, colour.format);
+  executor_.upload(depth, depth_upload_);
+  executor_.upload(colour, colour_upload_);
+  return process(depth_upload_, colour_upload_);
+}
+
+}  // namespace parvis
