@@ -7,6 +7,7 @@
 //                --lut table.lut --pose x,y,height,yaw,pitch,roll]
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -106,6 +107,7 @@ int main(int argc, char** argv) {
     cv::Mat depth, colour;
     std::unique_ptr<parvis::CameraModel> model;
     Eigen::Isometry3f pose;
+    std::optional<Eigen::Isometry3f> field_from_robot;  // known in simulation; a robot's localisation gives it
     if (!args.depth.empty()) {
       // A real frame: 16-bit PNG in mm or a float image, a colour image, the camera's parameters.
       if (args.colour.empty() || args.camera.empty())
@@ -128,6 +130,7 @@ int main(int argc, char** argv) {
       colour = frame.colour;
       model = std::make_unique<parvis::CameraModel>(parvis::sim::camera_model(renderer.rig()));
       pose = frame.robot_from_depth;
+      field_from_robot = frame.field_from_robot;
       std::printf("input: %s scene, %zu objects\n", args.scene.empty() ? "built-in default" : args.scene.c_str(),
                   scene.objects.size());
       for (const auto& o : frame.objects)
@@ -136,6 +139,7 @@ int main(int argc, char** argv) {
     }
     config.registration.colour_format = parvis::PixelFormat::bgr8;
     parvis::Perception perception(ex, *model, lut, pose, config);
+    if (field_from_robot) perception.set_field_pose(*field_from_robot);
     ex.warm_up();
     perception.process(parvis::host_view(depth), parvis::host_view(colour));  // first frame pays first touches
     const parvis::Detections detections = perception.process(parvis::host_view(depth), parvis::host_view(colour));

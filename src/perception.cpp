@@ -55,11 +55,32 @@ void Perception::set_pose(const Eigen::Isometry3f& robot_from_camera) {
   pose_ = robot_from_camera;
 }
 
+void Perception::set_field_pose(const Eigen::Isometry3f& field_from_robot) {
+  require(field_from_robot.matrix().allFinite(), "Perception::set_field_pose", "field_from_robot",
+          "has non-finite entries");
+  field_from_robot_ = field_from_robot;
+  has_field_pose_ = true;
+}
+
 Detections Perception::process(const Image& depth, const Image& colour) {
   registration_.run(depth, colour, device_lut_);
   Detections out;
   out.balls = balls_.detect(registration_.class_mask(), registration_.point_cloud(), pose_);
   out.obstacles = obstacles_.detect(registration_.point_cloud(), pose_);
+  auto is_a_ball = [&](const ObstacleDetection& o) {
+    for (const auto& b : out.balls)
+      if ((o.position - b.robot.head<2>()).norm() < config_.ball_obstacle_radius_mm) return true;
+    return false;
+  };
+  auto off_the_field = [&](const ObstacleDetection& o) {
+    if (!has_field_pose_) return false;
+    const Eigen::Vector3f p = field_from_robot_ * Eigen::Vector3f(o.position.x(), o.position.y(), 0.0f);
+    return std::abs(p.x()) > 0.5f * config_.field_length_mm + config_.field_margin_mm ||
+           std::abs(p.y()) > 0.5f * config_.field_width_mm + config_.field_margin_mm;
+  };
+  out.obstacles.erase(std::remove_if(out.obstacles.begin(), out.obstacles.end(),
+                                     [&](const ObstacleDetection& o) { return is_a_ball(o) || off_the_field(o); }),
+                      out.obstacles.end());
   if (config_.profile) out.stages = executor_.take_timings();
   return out;
 }

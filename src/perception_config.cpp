@@ -118,6 +118,10 @@ PerceptionConfig PerceptionConfig::parse(const std::string& text, const std::str
   read_ball(ConfigReader(top.child("ball"), top.where("ball")), config);
   read_obstacles(ConfigReader(top.child("obstacles"), top.where("obstacles")), config.obstacles);
   top.boolean("profile", config.profile);
+  top.number("ball_obstacle_radius_mm", config.ball_obstacle_radius_mm, 0, 10000);
+  top.number("field_length_mm", config.field_length_mm, 0, 1e6);
+  top.number("field_width_mm", config.field_width_mm, 0, 1e6);
+  top.number("field_margin_mm", config.field_margin_mm, 0, 1e6);
   top.reject_unknown_keys();
   return config;
 }

@@ -25,6 +25,12 @@ struct PerceptionConfig {
   BallDetectorConfig ball;                        // its class_bits are set from ball_classes
   ObstacleDetectorConfig obstacles;
   bool profile = true;  // per-stage timings in every Detections
+  // A ball in the air fills the mid band of a few cells, which SPEC 7 calls a robot: obstacles
+  // within this ground distance of a detected ball are dropped (0 keeps them).
+  float ball_obstacle_radius_mm = 300.0f;
+  // With a field pose (set_field_pose), obstacles outside the field's outline plus this margin are
+  // dropped: desks, walls and the audience (the paper excludes them the same way).
+  float field_length_mm = 18000.0f, field_width_mm = 12000.0f, field_margin_mm = 1000.0f;
 
   // YAML (or JSON) through cv::FileStorage with the sections registration, ball, obstacles and the
   // key profile; every key optional, unknown keys and out-of-range values are errors naming them.
@@ -45,6 +51,10 @@ class Perception {
   Detections process(const ConstHostView& depth, const ConstHostView& colour);
 
   void set_pose(const Eigen::Isometry3f& robot_from_camera);
+  // field <- robot from the robot's localisation (field frame: origin at the centre spot, x along
+  // the length); enables the field filter. clear_field_pose() disables it.
+  void set_field_pose(const Eigen::Isometry3f& field_from_robot);
+  void clear_field_pose() { has_field_pose_ = false; }
   const Eigen::Isometry3f& pose() const { return pose_; }
   const Executor& executor() const { return executor_; }
   const PerceptionConfig& config() const { return config_; }
@@ -59,6 +69,8 @@ class Perception {
   Lut lut_;
   DeviceLut device_lut_;
   Eigen::Isometry3f pose_;
+  Eigen::Isometry3f field_from_robot_ = Eigen::Isometry3f::Identity();
+  bool has_field_pose_ = false;
   Registration registration_;
   BallDetector balls_;
   ObstacleDetector obstacles_;
