@@ -1,2 +1,4 @@
 add_executable(parvis_demo demo.cpp)
 target_link_libraries(parvis_demo PRIVATE parvis::parvis nlohmann_json::nlohmann_json parvis_warnings)
+add_executable(parvis_paper_experiments paper_experiments.cpp)
+target_link_libraries(parvis_paper_experiments PRIVATE parvis::parvis nlohmann_json::nlohmann_json parvis_warnings)
