@@ -18,9 +18,12 @@ int main(int argc, char** argv) {
   parvis_examples::ExperimentOptions options;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
-    if (key == "--backend") backend = argv[i + 1];
-    else if (key == "--out") out = argv[i + 1];
-    else if (key == "--frames") options.frames = std::atoi(argv[i + 1]);
+    if (key == "--backend")
+      backend = argv[i + 1];
+    else if (key == "--out")
+      out = argv[i + 1];
+    else if (key == "--frames")
+      options.frames = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: %s [--backend cpu|opencl|auto] [--frames 20] [--out DIR]\n", argv[0]);
       return 2;
@@ -36,7 +39,8 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < results.ball.size(); i += 3) {
       std::printf("%5.0f", results.ball[i].x_cm);
       for (std::size_t k = i; k < i + 3 && k < results.ball.size(); ++k)
-        std::printf("  %5.2f %2d/%-2d", results.ball[k].mean_error_cm, results.ball[k].detected, results.ball[k].frames);
+        std::printf("  %5.2f %2d/%-2d", results.ball[k].mean_error_cm, results.ball[k].detected,
+                    results.ball[k].frames);
       std::printf("\n");
     }
     std::printf("\nObstacle (52 x 52 cm robot) seen from (-80, 0) cm: mean ground-position error\n");
@@ -71,7 +75,8 @@ int main(int argc, char** argv) {
     int ball_missed, obstacle_missed;
     parvis_examples::summarise(results.ball, ball_mean, ball_max, ball_missed);
     parvis_examples::summarise(results.obstacle, obstacle_mean, obstacle_max, obstacle_missed);
-    std::printf("\nball: mean %.3f cm, max %.3f cm, %d frames missed (paper: 4.254 cm)\n", ball_mean, ball_max, ball_missed);
+    std::printf("\nball: mean %.3f cm, max %.3f cm, %d frames missed (paper: 4.254 cm)\n", ball_mean, ball_max,
+                ball_missed);
     std::printf("obstacle: mean %.3f cm, max %.3f cm, %d frames missed (paper: 9.914 cm)\n", obstacle_mean,
                 obstacle_max, obstacle_missed);
 
@@ -89,9 +94,15 @@ int main(int argc, char** argv) {
     auto rows = [](const std::vector<parvis_examples::PositionResult>& list) {
       nlohmann::json a = nlohmann::json::array();
       for (const auto& r : list)
-        a.push_back({{"x_cm", r.x_cm}, {"y_cm", r.y_cm}, {"z_cm", r.z_cm}, {"frames", r.frames},
-                     {"detected", r.detected}, {"mean_error_cm", r.mean_error_cm}, {"max_error_cm", r.max_error_cm},
-                     {"mean_height_error_cm", r.mean_height_error_cm}, {"height_variance_cm2", r.height_variance_cm2}});
+        a.push_back({{"x_cm", r.x_cm},
+                     {"y_cm", r.y_cm},
+                     {"z_cm", r.z_cm},
+                     {"frames", r.frames},
+                     {"detected", r.detected},
+                     {"mean_error_cm", r.mean_error_cm},
+                     {"max_error_cm", r.max_error_cm},
+                     {"mean_height_error_cm", r.mean_height_error_cm},
+                     {"height_variance_cm2", r.height_variance_cm2}});
       return a;
     };
     json["ball_positions"] = rows(results.ball);

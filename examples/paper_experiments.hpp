@@ -21,7 +21,7 @@ namespace parvis_examples {
 struct PositionResult {
   float x_cm = 0, y_cm = 0, z_cm = 0;  // the truth: ball centre / obstacle centre / ball bottom height
   int frames = 0, detected = 0;
-  double mean_error_cm = 0, max_error_cm = 0;   // Euclidean (3-D for balls, ground for obstacles)
+  double mean_error_cm = 0, max_error_cm = 0;                // Euclidean (3-D for balls, ground for obstacles)
   double mean_height_error_cm = 0, height_variance_cm2 = 0;  // |z - truth|, for the height experiment
 };
 
@@ -104,7 +104,8 @@ inline ExperimentResults run_paper_experiments(const parvis::Executor& ex, const
   };
   auto nearest_obstacle = [](const parvis::Detections& d, const ObjectTruth& truth, double& error, double& unused) {
     double best = 500;
-    for (const auto& o : d.obstacles) best = std::min(best, static_cast<double>((o.position - truth.centre_robot.head<2>()).norm()));
+    for (const auto& o : d.obstacles)
+      best = std::min(best, static_cast<double>((o.position - truth.centre_robot.head<2>()).norm()));
     error = best;
     unused = 0;
     return best < 500;
@@ -116,7 +117,8 @@ inline ExperimentResults run_paper_experiments(const parvis::Executor& ex, const
       if (index++ % options.position_stride != 0) continue;
       parvis::sim::Scene scene = base;
       scene.objects.push_back(parvis::sim::make_ball(10.0f * x, 10.0f * y));
-      PositionResult r = detail::measure_position(perception, renderer, scene, options.frames, frame_index, nearest_ball);
+      PositionResult r =
+          detail::measure_position(perception, renderer, scene, options.frames, frame_index, nearest_ball);
       frame_index += 100;
       r.x_cm = static_cast<float>(x);
       r.y_cm = static_cast<float>(y);
@@ -130,7 +132,8 @@ inline ExperimentResults run_paper_experiments(const parvis::Executor& ex, const
     if (index++ % options.position_stride != 0) continue;
     parvis::sim::Scene scene = obstacle_base;
     scene.objects.push_back(parvis::sim::make_robot(10.0f * x, 0, 0, {30, 30, 30}));
-    PositionResult r = detail::measure_position(perception, renderer, scene, options.frames, frame_index, nearest_obstacle);
+    PositionResult r =
+        detail::measure_position(perception, renderer, scene, options.frames, frame_index, nearest_obstacle);
     frame_index += 100;
     r.x_cm = static_cast<float>(x);
     results.obstacle.push_back(r);
@@ -142,7 +145,8 @@ inline ExperimentResults run_paper_experiments(const parvis::Executor& ex, const
       if (index++ % options.position_stride != 0) continue;
       parvis::sim::Scene scene = base;
       scene.objects.push_back(parvis::sim::make_ball(10.0f * x, 0, 10.0f * z + 110.0f));
-      PositionResult r = detail::measure_position(perception, renderer, scene, options.frames, frame_index, nearest_ball);
+      PositionResult r =
+          detail::measure_position(perception, renderer, scene, options.frames, frame_index, nearest_ball);
       frame_index += 100;
       r.x_cm = static_cast<float>(x);
       r.z_cm = z;
