@@ -1,5 +1,7 @@
 // ccl/<variant>/<size>/<mask>: labelling alone; regions/<variant>/<size>/<mask>: labelling plus
-// region statistics, the job cv::connectedComponentsWithStats does. Variants: both backends,
+// region statistics (ConnectedComponents::label_and_measure), the job
+// cv::connectedComponentsWithStats does; region_stats/<backend>/...: RegionStatistics alone on a
+// label image. Variants: both backends,
 // OpenCV's default algorithm with its default threads and with one thread, the scalar references
 // (the test oracles: a column-major flood fill and a map of per-label sums) and a memcpy of the
 // mask plus label bytes. Masks: ball (a few blobs, like a segmented ball and robots), noise (5 %
@@ -116,11 +118,18 @@ void register_case(const Size& size, const std::string& mask_name) {
       const parvis::Image mask = ex.upload({host.data, host.cols, host.rows, host.step[0], PixelFormat::u8});
       const parvis::Image labels = ex.allocate(size.width, size.height, PixelFormat::s32);
       parvis::ConnectedComponents ccl(ex, size.width, size.height);
+      parvis_bench::run_kernel(state, ex, bytes,
+                               [&] { benchmark::DoNotOptimize(ccl.label_and_measure(mask, labels).data()); });
+    });
+    // RegionStatistics alone, on a canonical label image made beforehand.
+    parvis_bench::add("region_stats/" + backend + tail, [=](benchmark::State& state) {
+      const auto& ex = parvis_bench::executor(backend);
+      const cv::Mat host = make_mask(size, mask_name);
+      const parvis::Image mask = ex.upload({host.data, host.cols, host.rows, host.step[0], PixelFormat::u8});
+      const parvis::Image labels = ex.allocate(size.width, size.height, PixelFormat::s32);
+      parvis::ConnectedComponents(ex, size.width, size.height).label(mask, labels);
       parvis::RegionStatistics stats(ex, size.width, size.height);
-      parvis_bench::run_kernel(state, ex, bytes, [&] {
-        ccl.label(mask, labels);
-        benchmark::DoNotOptimize(stats.compute(labels).data());
-      });
+      parvis_bench::run_kernel(state, ex, bytes, [&] { benchmark::DoNotOptimize(stats.compute(labels).data()); });
     });
   }
   opencv_variant("ccl/opencv_ccl" + tail, size, mask_name, false, 0, bytes);

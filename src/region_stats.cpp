@@ -50,34 +50,6 @@ std::int64_t join64(std::int32_t lo, std::int32_t hi) {
                                    static_cast<std::uint32_t>(lo));
 }
 
-// Centroids from the integer sums, in double, the same on every backend.
-Region finish_region(std::int32_t label, const cpu::RegionPartial& p) {
-  Region r;
-  r.label = label;
-  r.count = p.count;
-  r.sum_x = p.sum_x;
-  r.sum_y = p.sum_y;
-  r.min_x = p.min_x;
-  r.min_y = p.min_y;
-  r.max_x = p.max_x;
-  r.max_y = p.max_y;
-  r.centroid_x = static_cast<double>(p.sum_x) / static_cast<double>(p.count);
-  r.centroid_y = static_cast<double>(p.sum_y) / static_cast<double>(p.count);
-  r.valid_points = p.valid_points;
-  r.sum_X = p.sum_X;
-  r.sum_Y = p.sum_Y;
-  r.sum_Z = p.sum_Z;
-  if (p.valid_points > 0) {
-    const double n = static_cast<double>(p.valid_points);
-    r.centroid_X = static_cast<double>(p.sum_X) / n;
-    r.centroid_Y = static_cast<double>(p.sum_Y) / n;
-    r.centroid_Z = static_cast<double>(p.sum_Z) / n;
-  } else {
-    r.centroid_X = r.centroid_Y = r.centroid_Z = std::numeric_limits<double>::quiet_NaN();
-  }
-  return r;
-}
-
 void require_canonical(std::int64_t bad_pixels) {
   require(bad_pixels == 0, kCompute, "labels",
           "has " + std::to_string(bad_pixels) +
@@ -149,7 +121,7 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
           const auto slot = static_cast<std::size_t>(n.slot_of_id[static_cast<std::size_t>(id)]);
           cpu::RegionPartial total = plan->partials[0][slot];
           for (std::size_t c = 1; c < plan->partials.size(); ++c) total.add(plan->partials[c][slot]);
-          plan->out[static_cast<std::size_t>(id)] = finish_region(n.label_of_slot[slot], total);
+          plan->out[static_cast<std::size_t>(id)] = cpu::region_from_partial(n.label_of_slot[slot], total);
         }
       });
     });
@@ -220,7 +192,7 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
     p.sum_Y = join64(w[12], w[13]);
     p.sum_Z = join64(w[14], w[15]);
     if (p.count < min_area) continue;
-    plan.out.push_back(finish_region(labels_of_id[static_cast<std::size_t>(id)], p));
+    plan.out.push_back(cpu::region_from_partial(labels_of_id[static_cast<std::size_t>(id)], p));
   }
 #endif
   return plan.out;

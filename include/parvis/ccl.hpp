@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "parvis/executor.hpp"
+#include "parvis/region_stats.hpp"
 
 namespace parvis {
 
@@ -39,6 +40,15 @@ class ConnectedComponents {
   // mask: u8, labels: s32, both of the plan's size (views of larger images are fine). Asynchronous
   // like every kernel; the plan may be reused at once, calls run in submission order.
   void label(const Image& mask, const Image& labels);
+
+  // label() plus the region statistics of SPEC 5 (see parvis/region_stats.hpp) of the canonical
+  // labels, in one go: on the CPU they are summed from the runs while the labels are written, so
+  // the label image is not read back. cloud: null or xyz_f32 of the mask's size. Waits for the
+  // result. The list is in label order and Region::label is the value written in `labels` (1..N
+  // when the plan compacts); min_area drops regions without renumbering. The reference stays valid
+  // until the next call on this plan.
+  const std::vector<Region>& label_and_measure(const Image& mask, const Image& labels, const Image* cloud = nullptr,
+                                               std::int64_t min_area = 0);
 
   int width() const;
   int height() const;

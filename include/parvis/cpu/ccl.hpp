@@ -33,6 +33,9 @@ struct CclScratch {
   std::vector<std::int32_t> parent;  // union-find over global run indices
   std::vector<std::int32_t> roots;   // stripe roots of each stripe, at the stripe's base
   std::vector<std::int32_t> root_count;
+  // Fixed before the border merges (which may rewrite parents): the stripe root of every run, and
+  // the position of every stripe root in its stripe's list.
+  std::vector<std::int32_t> stripe_root, ordinal;
   std::vector<std::int32_t> row_run;  // stripes * (height + 1): first run of each row (global index)
 
   void resize(int w, int h, int stripe_count) {
@@ -52,6 +55,8 @@ struct CclScratch {
     runs.resize(total);
     parent.resize(total);
     roots.resize(total);
+    stripe_root.resize(total);
+    ordinal.resize(total);
     root_count.resize(static_cast<std::size_t>(stripes));
     row_run.resize(static_cast<std::size_t>(stripes) * (static_cast<std::size_t>(h) + 1));
   }
@@ -169,10 +174,16 @@ inline void ccl_label_stripe(const ConstHostView& mask, CclScratch& sc, int s, b
   row_run[sc.height] = next;
   // Every parent precedes its child, so in index order each run meets an already flat parent.
   std::int32_t* roots = sc.roots.data() + base;
+  std::int32_t* stripe_root = sc.stripe_root.data();
   std::int32_t n = 0;
   for (std::int32_t r = base; r < next; ++r) {
-    parent[r] = parent[parent[r]];
-    if (parent[r] == r) roots[n++] = r;
+    const std::int32_t root = parent[parent[r]];
+    parent[r] = root;
+    stripe_root[r] = root;
+    if (root == r) {
+      sc.ordinal[static_cast<std::size_t>(r)] = n;
+      roots[n++] = r;
+    }
   }
   sc.root_count[static_cast<std::size_t>(s)] = n;
 }
@@ -230,8 +241,8 @@ inline void ccl_write_stripe(const CclScratch& sc, int s, const HostView& labels
     int x = x0;
     for (std::int32_t r = row_run[y]; r < row_run[y + 1]; ++r) {
       const CclRun& run = runs[r];
-      // parent[r] is r's stripe root, whose parent is the final root.
-      const std::int32_t value = 1 + runs[parent[parent[r]]].key;
+      // The parent of r's stripe root is the final root.
+      const std::int32_t value = 1 + runs[parent[sc.stripe_root[static_cast<std::size_t>(r)]]].key;
       for (; x < run.x0; ++x) out[x] = 0;
       for (; x < run.x1; ++x) out[x] = value;
     }

@@ -9,6 +9,7 @@
 
 #include "parvis/cpu/label_numbering.hpp"
 #include "parvis/host_view.hpp"
+#include "parvis/region_stats.hpp"
 
 namespace parvis::cpu {
 
@@ -91,6 +92,35 @@ inline std::int64_t region_accumulate_rows(const ConstHostView& labels, const Co
     }
   }
   return invalid;
+}
+
+// The Region of a merged partial: centroids from the integer sums, in double, the same on every
+// backend.
+inline Region region_from_partial(std::int32_t label, const RegionPartial& p) {
+  Region r;
+  r.label = label;
+  r.count = p.count;
+  r.sum_x = p.sum_x;
+  r.sum_y = p.sum_y;
+  r.min_x = p.min_x;
+  r.min_y = p.min_y;
+  r.max_x = p.max_x;
+  r.max_y = p.max_y;
+  r.centroid_x = static_cast<double>(p.sum_x) / static_cast<double>(p.count);
+  r.centroid_y = static_cast<double>(p.sum_y) / static_cast<double>(p.count);
+  r.valid_points = p.valid_points;
+  r.sum_X = p.sum_X;
+  r.sum_Y = p.sum_Y;
+  r.sum_Z = p.sum_Z;
+  if (p.valid_points > 0) {
+    const double n = static_cast<double>(p.valid_points);
+    r.centroid_X = static_cast<double>(p.sum_X) / n;
+    r.centroid_Y = static_cast<double>(p.sum_Y) / n;
+    r.centroid_Z = static_cast<double>(p.sum_Z) / n;
+  } else {
+    r.centroid_X = r.centroid_Y = r.centroid_Z = std::numeric_limits<double>::quiet_NaN();
+  }
+  return r;
 }
 
 }  // namespace parvis::cpu
