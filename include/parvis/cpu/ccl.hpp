@@ -143,6 +143,19 @@ inline std::int32_t find_runs(const std::uint8_t* row, int x0, int x1, int y, in
   return n;
 }
 
+// Sets out[from, to) to v. Short spans (most of a noisy mask) are written as one fixed block of 8
+// that may run past `to` but never past `limit` (the stripe's end): the caller overwrites the
+// excess next, and a fixed-size store has no loop exit to mispredict.
+inline void fill_span(std::int32_t* out, int from, int to, int limit, std::int32_t v) {
+  if (to - from <= 8 && from + 8 <= limit) {
+    for (int k = 0; k < 8; ++k) out[from + k] = v;
+  } else if (v == 0) {
+    std::memset(out + from, 0, static_cast<std::size_t>(to - from) * sizeof(std::int32_t));
+  } else {
+    std::fill(out + from, out + to, v);
+  }
+}
+
 }  // namespace detail
 
 // Labels stripe `s` on its own: finds its runs row by row and unites each run with the runs of the
@@ -163,10 +176,24 @@ inline void ccl_label_stripe(const ConstHostView& mask, CclScratch& sc, int s, b
     next += detail::find_runs(mask.row(y), x0, x1, y, sc.height, runs + next);
     std::int32_t j = prev_begin;
     for (std::int32_t c = begin; c < next; ++c) {
-      parent[c] = c;
       const CclRun& run = runs[c];
       while (j < prev_end && runs[j].x1 + reach <= run.x0) ++j;
-      for (std::int32_t k = j; k < prev_end && runs[k].x0 < run.x1 + reach; ++k) ccl_union(parent, runs, c, k);
+      // c is new, hence larger than every index met so far: it joins the first set it touches,
+      // and later touches unite that set's root with theirs; no find is needed for c itself.
+      std::int32_t root = c;
+      for (std::int32_t k = j; k < prev_end && runs[k].x0 < run.x1 + reach; ++k) {
+        const std::int32_t other = ccl_find(parent, k);
+        if (root == c) {
+          root = other;
+        } else if (other != root) {
+          const std::int32_t lo = std::min(root, other), hi = std::max(root, other);
+          parent[hi] = lo;
+          if (runs[hi].key < runs[lo].key) runs[lo].key = runs[hi].key;
+          root = lo;
+        }
+      }
+      parent[c] = root;
+      if (run.key < runs[root].key) runs[root].key = run.key;
     }
     prev_begin = begin;
     prev_end = next;
@@ -243,10 +270,11 @@ inline void ccl_write_stripe(const CclScratch& sc, int s, const HostView& labels
       const CclRun& run = runs[r];
       // The parent of r's stripe root is the final root.
       const std::int32_t value = 1 + runs[parent[sc.stripe_root[static_cast<std::size_t>(r)]]].key;
-      for (; x < run.x0; ++x) out[x] = 0;
-      for (; x < run.x1; ++x) out[x] = value;
+      detail::fill_span(out, x, run.x0, x1, 0);
+      detail::fill_span(out, run.x0, run.x1, x1, value);
+      x = run.x1;
     }
-    for (; x < x1; ++x) out[x] = 0;
+    if (x < x1) std::memset(out + x, 0, static_cast<std::size_t>(x1 - x) * sizeof(std::int32_t));
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "parvis/cpu/ccl.hpp"
@@ -57,8 +58,9 @@ inline void ccl_write_measure_stripe(const CclScratch& sc, CclRegionScratch& rs,
       const CclRun& run = runs[r];
       const std::int32_t root = stripe_root[r];
       const std::int32_t value = 1 + runs[parent[root]].key;
-      for (; x < run.x0; ++x) out[x] = 0;
-      for (; x < run.x1; ++x) out[x] = value;
+      detail::fill_span(out, x, run.x0, x1, 0);
+      detail::fill_span(out, run.x0, run.x1, x1, value);
+      x = run.x1;
       RegionPartial& a = acc[static_cast<std::size_t>(ordinal[root])];
       const std::int64_t n = run.x1 - run.x0;
       a.count += n;
@@ -80,7 +82,7 @@ inline void ccl_write_measure_stripe(const CclScratch& sc, CclRegionScratch& rs,
         }
       }
     }
-    for (; x < x1; ++x) out[x] = 0;
+    if (x < x1) std::memset(out + x, 0, static_cast<std::size_t>(x1 - x) * sizeof(std::int32_t));
   }
 }
 
