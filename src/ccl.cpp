@@ -173,8 +173,10 @@ const std::vector<Region>& ConnectedComponents::label_and_measure(const Image& m
     detail::require_same_size(mask, *cloud, fn, "mask", "cloud");
   }
   detail::CclPlan& plan = *plan_;
-  plan.out.clear();
-  if (mask.empty()) return plan.out;
+  if (mask.empty()) {
+    plan.out.clear();
+    return plan.out;
+  }
   const Executor& executor = plan.executor;
   const bool eight = plan.options.connectivity == Connectivity::eight;
   const bool compact = plan.options.numbering == LabelNumbering::compact;
@@ -197,6 +199,7 @@ const std::vector<Region>& ConnectedComponents::label_and_measure(const Image& m
       rs.first_id[0] = 0;
       for (int s = 0; s < sc.stripes; ++s)
         rs.first_id[static_cast<std::size_t>(s) + 1] += rs.first_id[static_cast<std::size_t>(s)];
+      // Not cleared first: a frame with as many regions as the last one constructs nothing.
       plan->out.resize(static_cast<std::size_t>(rs.first_id[static_cast<std::size_t>(sc.stripes)]));
       cpu.parallel_chunks(sc.stripes, sc.stripes,
                           [&](int s, int, int) { cpu::ccl_emit_regions(rs, s, plan->out.data()); });

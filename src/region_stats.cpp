@@ -95,8 +95,10 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
     detail::require_image(backend, *cloud, PixelFormat::xyz_f32, kCompute, "cloud");
     detail::require_same_size(labels, *cloud, kCompute, "labels", "cloud");
   }
-  plan.out.clear();
-  if (labels.empty()) return plan.out;
+  if (labels.empty()) {
+    plan.out.clear();
+    return plan.out;
+  }
 
   if (executor.backend() == Backend::cpu) {
     auto& cpu = detail::cpu_backend(executor);
@@ -137,6 +139,7 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
     return plan.out;
   }
 #ifdef PARVIS_WITH_OPENCL
+  plan.out.clear();
   auto& cl = detail::opencl_backend(executor);
   const int width = plan.width, height = plan.height;
   const Image& header = plan.numbering.header();
