@@ -211,6 +211,7 @@ TEST_P(RegionStatsTest, BadInputRaisesError) {
   parvis::RegionStatistics stats(ex(), 8, 6);
   const parvis::Image labels = ex().allocate(8, 6, PixelFormat::s32);
   ex().fill(labels, 0);
+  ex().finish();  // Executor::fill on the CPU backend does not keep the image alive by itself
   const parvis::Image u8 = ex().allocate(8, 6, PixelFormat::u8);
   const parvis::Image cloud_small = ex().allocate(8, 5, PixelFormat::xyz_f32);
   EXPECT_THROW(stats.compute(u8), parvis::Error);
