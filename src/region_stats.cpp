@@ -50,34 +50,6 @@ std::int64_t join64(std::int32_t lo, std::int32_t hi) {
                                    static_cast<std::uint32_t>(lo));
 }
 
-// Centroids from the integer sums, in double, the same on every backend.
-Region finish_region(std::int32_t label, const cpu::RegionPartial& p) {
-  Region r;
-  r.label = label;
-  r.count = p.count;
-  r.sum_x = p.sum_x;
-  r.sum_y = p.sum_y;
-  r.min_x = p.min_x;
-  r.min_y = p.min_y;
-  r.max_x = p.max_x;
-  r.max_y = p.max_y;
-  r.centroid_x = static_cast<double>(p.sum_x) / static_cast<double>(p.count);
-  r.centroid_y = static_cast<double>(p.sum_y) / static_cast<double>(p.count);
-  r.valid_points = p.valid_points;
-  r.sum_X = p.sum_X;
-  r.sum_Y = p.sum_Y;
-  r.sum_Z = p.sum_Z;
-  if (p.valid_points > 0) {
-    const double n = static_cast<double>(p.valid_points);
-    r.centroid_X = static_cast<double>(p.sum_X) / n;
-    r.centroid_Y = static_cast<double>(p.sum_Y) / n;
-    r.centroid_Z = static_cast<double>(p.sum_Z) / n;
-  } else {
-    r.centroid_X = r.centroid_Y = r.centroid_Z = std::numeric_limits<double>::quiet_NaN();
-  }
-  return r;
-}
-
 void require_canonical(std::int64_t bad_pixels) {
   require(bad_pixels == 0, kCompute, "labels",
           "has " + std::to_string(bad_pixels) +
@@ -123,8 +95,10 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
     detail::require_image(backend, *cloud, PixelFormat::xyz_f32, kCompute, "cloud");
     detail::require_same_size(labels, *cloud, kCompute, "labels", "cloud");
   }
-  plan.out.clear();
-  if (labels.empty()) return plan.out;
+  if (labels.empty()) {
+    plan.out.clear();
+    return plan.out;
+  }
 
   if (executor.backend() == Backend::cpu) {
     auto& cpu = detail::cpu_backend(executor);
@@ -149,7 +123,7 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
           const auto slot = static_cast<std::size_t>(n.slot_of_id[static_cast<std::size_t>(id)]);
           cpu::RegionPartial total = plan->partials[0][slot];
           for (std::size_t c = 1; c < plan->partials.size(); ++c) total.add(plan->partials[c][slot]);
-          plan->out[static_cast<std::size_t>(id)] = finish_region(n.label_of_slot[slot], total);
+          plan->out[static_cast<std::size_t>(id)] = cpu::region_from_partial(n.label_of_slot[slot], total);
         }
       });
     });
@@ -165,6 +139,7 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
     return plan.out;
   }
 #ifdef PARVIS_WITH_OPENCL
+  plan.out.clear();
   auto& cl = detail::opencl_backend(executor);
   const int width = plan.width, height = plan.height;
   const Image& header = plan.numbering.header();
@@ -220,7 +195,7 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
     p.sum_Y = join64(w[12], w[13]);
     p.sum_Z = join64(w[14], w[15]);
     if (p.count < min_area) continue;
-    plan.out.push_back(finish_region(labels_of_id[static_cast<std::size_t>(id)], p));
+    plan.out.push_back(cpu::region_from_partial(labels_of_id[static_cast<std::size_t>(id)], p));
   }
 #endif
   return plan.out;
