@@ -38,21 +38,21 @@ BallDetector::BallDetector(const Executor& executor, int width, int height, floa
       morphed_(executor.allocate(width, height, PixelFormat::u8)),
       labels_(executor.allocate(width, height, PixelFormat::s32)),
       morphology_(config_.morphology),
-      ccl_(executor, width, height, CclOptions{config_.connectivity, LabelNumbering::canonical}),
-      regions_(executor, width, height) {
+      ccl_(executor, width, height, CclOptions{config_.connectivity, LabelNumbering::canonical}) {
   require(std::isfinite(focal_px) && focal_px > 0, "BallDetector", "focal_px", "must be finite and > 0");
 }
 
 std::vector<BallDetection> BallDetector::detect(const Image& class_mask, const Image& cloud,
                                                 const Eigen::Isometry3f& robot_from_camera) {
   select_classes(executor_, class_mask, config_.class_bits, selected_);
-  if (config_.morphology.empty()) {
-    ccl_.label(selected_, labels_);
-  } else {
+  const Image* mask = &selected_;
+  if (!config_.morphology.empty()) {
     morphology_.run(executor_, selected_, morphed_);
-    ccl_.label(morphed_, labels_);
+    mask = &morphed_;
   }
-  const std::vector<Region>& regions = regions_.compute(labels_, &cloud, config_.min_pixels);
+  // Labelling and statistics in one pass where the backend has one (the CPU measures runs while
+  // it writes labels).
+  const std::vector<Region>& regions = ccl_.label_and_measure(*mask, labels_, &cloud, config_.min_pixels);
 
   const float radius = 0.5f * config_.diameter_mm;
   const float camera_height = robot_from_camera.translation().z();

@@ -36,8 +36,7 @@ ObstacleDetector::ObstacleDetector(const Executor& executor, ObstacleDetectorCon
       histogram_(config_.grid),
       gaussian_(config_.sigma_lateral, config_.sigma_forward),
       ccl_(executor, config_.grid.cols, config_.grid.rows, CclOptions{config_.connectivity, LabelNumbering::canonical}),
-      regions_(executor, config_.grid.cols, config_.grid.rows),
-      kind_regions_(executor, config_.grid.cols, config_.grid.rows) {
+      regions_(executor, config_.grid.cols, config_.grid.rows) {
   const int w = config_.grid.cols, h = config_.grid.rows;
   for (int b = 0; b < config_.grid.bands(); ++b) bands_.push_back(executor.allocate(w, h, PixelFormat::u32));
   class_map_ = executor.allocate(w, h, PixelFormat::u8);
@@ -57,11 +56,10 @@ std::vector<ObstacleDetection> ObstacleDetector::detect(const Image& cloud,
   object_points(executor_, bands_, g, camera.x(), camera.y(), config_.object_points, class_map_, object_map_);
   gaussian_.run(executor_, object_map_, filtered_);
   threshold(executor_, filtered_, binary_, config_.threshold);
-  ccl_.label(binary_, labels_);
   obstacle_features(executor_, bands_, class_map_, weighted_, kinds_);
   // Both lists come from the same labels, so they hold the same components in the same order.
-  const std::vector<Region>& kinds = kind_regions_.compute(labels_, &kinds_, config_.min_cells);
-  const std::vector<Region>& weighted = regions_.compute(labels_, &weighted_, config_.min_cells);
+  const std::vector<Region>& weighted = ccl_.label_and_measure(binary_, labels_, &weighted_, config_.min_cells);
+  const std::vector<Region>& kinds = regions_.compute(labels_, &kinds_, config_.min_cells);
 
   std::vector<ObstacleDetection> obstacles;
   for (std::size_t i = 0; i < weighted.size(); ++i) {

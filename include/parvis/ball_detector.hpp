@@ -11,7 +11,6 @@
 #include "parvis/ccl.hpp"
 #include "parvis/detections.hpp"
 #include "parvis/morphology.hpp"
-#include "parvis/region_stats.hpp"
 
 namespace parvis {
 
@@ -51,7 +50,6 @@ class BallDetector {
   Image selected_, morphed_, labels_;
   MorphologyPlan morphology_;
   ConnectedComponents ccl_;
-  RegionStatistics regions_;
 };
 
 }  // namespace parvis

@@ -54,7 +54,7 @@ class ObstacleDetector {
   HeightHistogramPlan histogram_;
   GaussianPlan gaussian_;
   ConnectedComponents ccl_;
-  RegionStatistics regions_, kind_regions_;
+  RegionStatistics regions_;  // the kinds, over the labels ccl_ wrote
 };
 
 }  // namespace parvis

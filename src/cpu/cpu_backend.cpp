@@ -98,7 +98,7 @@ HostView CpuBackend::map(const Image& image, void** token) {
 
 void CpuBackend::fill(const Image& image, std::uint8_t value) {
   const HostView view = cpu_view(image);
-  submit("fill", [view, value] {
+  submit("fill", [view, value, keep = image] {
     for (int y = 0; y < view.height; ++y) std::memset(view.row(y), value, view.row_bytes());
   });
 }
