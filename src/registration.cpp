@@ -137,8 +137,17 @@ Registration::Registration(const Executor& executor, const CameraModel& model, c
         for (int x = 0; x < z.width; ++x) row[x] = std::numeric_limits<float>::infinity();
       }
     }
+    // One slot per pool thread: zbuffer_band's rows (z-buffer output) or occlusion_band's padded
+    // rows (filter only, kept +inf between bands, so filled once here).
     const bool bands = options.occlusion_filter || options.zbuffer_output;
-    p.band_scratch = ex.allocate(bands ? p.cw : 0, bands ? zbuffer_band_rows * cpu.threads() : 0, PixelFormat::f32);
+    const int slot_rows = zbuffer_band_rows + 2 * cpu::occlusion_pad_rows;
+    p.band_scratch = ex.allocate(bands ? p.cw + 2 * cpu::occlusion_pad_columns : 0,
+                                 bands ? slot_rows * cpu.threads() : 0, PixelFormat::f32);
+    const HostView s = detail::cpu_view(p.band_scratch);
+    for (int y = 0; y < s.height; ++y) {
+      float* row = s.row_as<float>(y);
+      for (int x = 0; x < s.width; ++x) row[x] = std::numeric_limits<float>::infinity();
+    }
     std::int32_t* sample = host_array<std::int32_t>(p.sample);
     const int dh = p.dh;
     if (kinect) {
@@ -226,6 +235,13 @@ void cpu_map(const CameraModel& model, const ConstHostView& depth, const std::in
   const int cw = model.colour_width();
   if (const auto* k = model.kinect_v2()) {
     const cpu::KinectProjector project{map_x, y_c, k->colour.shift_m, k->colour.fx, k->colour.cx + 0.5f, cw};
+#if PARVIS_REGISTRATION_AVX2
+    if (cpu::registration_has_avx2()) {
+      cpu::map_rows_kinect_avx2<Depth, Channels, ColourNow>(depth, sample, project, k->depth, z_min, z_max, cw, colour,
+                                                            lut, out, y0, y1);
+      return;
+    }
+#endif
     cpu::map_rows<Depth, cpu::KinectProjector, Channels, ColourNow>(depth, sample, project, k->depth, z_min, z_max, cw,
                                                                     colour, lut, out, y0, y1);
   } else {
@@ -318,12 +334,21 @@ void Registration::submit(const Image& depth, const Image& colour, const DeviceL
         cpu.parallel_chunks(ch, bands, [&](int, int r0, int r1) {
           // The pool thread's own slot of band rows; a band runs on one thread from start to end.
           const int slot = tbb::this_task_arena::current_thread_index();
-          if (slot < 0 || (slot + 1) * zbuffer_band_rows > scratch.height)
+          const int slot_rows = zbuffer_band_rows + 2 * cpu::occlusion_pad_rows;
+          if (slot < 0 || (slot + 1) * slot_rows > scratch.height)
             detail::throw_error("Registration::run: internal: pool thread slot " + std::to_string(slot) +
                                 " has no z-buffer band buffer");
           HostView mine = scratch;
-          mine.data = scratch.row(slot * zbuffer_band_rows);
-          mine.height = zbuffer_band_rows;
+          mine.data = scratch.row(slot * slot_rows);
+          mine.height = slot_rows;
+          if (!zbuffer.data) {
+            if (channels == 3)
+              cpu::occlusion_band<3>(out.position, out.rows, mine, in_colour, lut, out, r0, r1);
+            else
+              cpu::occlusion_band<4>(out.position, out.rows, mine, in_colour, lut, out, r0, r1);
+            return;
+          }
+          mine.width = zbuffer.width;
           if (channels == 3)
             cpu::zbuffer_band<3>(out.position, out.rows, mine, filter, zbuffer, in_colour, lut, out, r0, r1);
           else

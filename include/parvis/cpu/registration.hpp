@@ -13,6 +13,15 @@
 
 #include <cmath>
 #include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define PARVIS_REGISTRATION_AVX2 1
+#else
+#define PARVIS_REGISTRATION_AVX2 0
+#endif
 #include <cstring>
 #include <limits>
 
@@ -192,6 +201,21 @@ inline std::uint8_t copy_colour(const ConstHostView& colour, std::int32_t p, std
                    static_cast<std::uint32_t>(from[2] >> s.shift2)];
 }
 
+// The colour reads follow the positions, a curve through an image too large for the cache that
+// the hardware prefetcher does not predict; fetching a few pixels ahead hides most of the latency.
+constexpr int colour_prefetch_distance = 16;
+template <int Channels>
+inline void prefetch_colour(const ConstHostView& colour, const std::int32_t* position, int x, int width) {
+#if defined(__GNUC__) || defined(__clang__)
+  if (x >= width) return;
+  const std::int32_t p = position[x];
+  if (p != no_position)
+    __builtin_prefetch(colour.row(position_y(p)) + static_cast<std::size_t>(position_x(p)) * Channels);
+#else
+  (void)colour, (void)position, (void)x, (void)width;
+#endif
+}
+
 template <int Channels>
 inline void clear_colour(std::uint8_t* to) {
   std::memset(to, 0, Channels);
@@ -260,6 +284,145 @@ void map_rows(const ConstHostView& depth, const std::int32_t* sample, const Proj
   }
 }
 
+#if PARVIS_REGISTRATION_AVX2
+// True when the CPU runs map_rows_kinect_avx2 (checked once; lut_segment.hpp keeps its own check).
+inline bool registration_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// map_rows for the Kinect v2 model, eight pixels at a time: the same formulas in the same order,
+// multiply then add (no fused multiply-add) and correctly rounded division, so every output bit
+// equals the scalar pass's. The raw depth samples are gathered with scalar loads first (a 32-bit
+// gather of u16 samples could read past the image), the colour is copied by a scalar loop after.
+template <typename Depth, int Channels, bool ColourNow>
+__attribute__((target("avx2"))) void map_rows_kinect_avx2(const ConstHostView& depth, const std::int32_t* sample,
+                                                          const KinectProjector& project, const PinholeCamera& d,
+                                                          float z_min, float z_max, int colour_width,
+                                                          const ConstHostView& colour, const SegmentTable& lut,
+                                                          const RegistrationViews& out, int y0, int y1) {
+  constexpr int chunk = 256;  // pixels per gathered run
+  alignas(32) float raw[chunk];
+  const int width = depth.width;
+  const __m256 nan = _mm256_set1_ps(std::numeric_limits<float>::quiet_NaN());
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 vz_min = _mm256_set1_ps(z_min), vz_max = _mm256_set1_ps(z_max);
+  const __m256 cx = _mm256_set1_ps(d.cx), fx = _mm256_set1_ps(d.fx), fy = _mm256_set1_ps(d.fy);
+  const __m256 shift_m = _mm256_set1_ps(project.shift_m), cfx = _mm256_set1_ps(project.fx);
+  const __m256 cx_half = _mm256_set1_ps(project.cx_plus_half);
+  const __m256 minus_one = _mm256_set1_ps(-1.0f), cw = _mm256_set1_ps(static_cast<float>(project.colour_width));
+  const __m256i none = _mm256_set1_epi32(-1), vcolour_width = _mm256_set1_epi32(colour_width);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  // Interleaving X, Y, Z of eight pixels into three vectors of xyz triples.
+  const __m256i perm_x = _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5);
+  const __m256i perm_y = _mm256_setr_epi32(5, 0, 3, 6, 1, 4, 7, 2);
+  const __m256i perm_z = _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7);
+  for (int y = y0; y < y1; ++y) {
+    float* undistorted = out.undistorted.row_as<float>(y);
+    std::int32_t* index = out.index.row_as<std::int32_t>(y);
+    float* cloud = out.cloud.row_as<float>(y);
+    std::uint8_t* registered = out.registered.row(y);
+    std::uint8_t* classes = lut.table ? out.class_mask.row(y) : nullptr;
+    const std::size_t row_start = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    std::int32_t* position = out.position + row_start;
+    const __m256 ym = _mm256_set1_ps(static_cast<float>(y) - d.cy);
+    __m256i lo = _mm256_set1_epi32(empty_span.lo), hi = _mm256_set1_epi32(empty_span.hi);
+    RowSpan span = empty_span;
+    for (int c0 = 0; c0 < width; c0 += chunk) {
+      const int c1 = c0 + chunk < width ? c0 + chunk : width;
+      for (int x = c0; x < c1; ++x) {
+        const std::int32_t s = sample[row_start + static_cast<std::size_t>(x)];
+        // No sample: any finite value; the lane is masked out below.
+        raw[x - c0] =
+            s == no_position ? 0.0f : static_cast<float>(depth.row_as<const Depth>(position_y(s))[position_x(s)]);
+      }
+      int x = c0;
+      for (; x + 8 <= c1; x += 8) {
+        const std::size_t i = row_start + static_cast<std::size_t>(x);
+        const __m256i s = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sample + i));
+        const __m256 z = _mm256_load_ps(raw + (x - c0));
+        const __m256 has_sample = _mm256_castsi256_ps(_mm256_xor_si256(_mm256_cmpeq_epi32(s, none), none));
+        const __m256 measured =
+            _mm256_and_ps(_mm256_and_ps(has_sample, _mm256_cmp_ps(z, zero, _CMP_GT_OQ)),
+                          _mm256_and_ps(_mm256_cmp_ps(z, vz_min, _CMP_GE_OQ), _mm256_cmp_ps(z, vz_max, _CMP_LE_OQ)));
+        _mm256_storeu_ps(undistorted + x, _mm256_and_ps(measured, z));
+        const __m256 xf = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(x), lane));
+        const __m256 px = _mm256_blendv_ps(nan, _mm256_div_ps(_mm256_mul_ps(_mm256_sub_ps(xf, cx), z), fx), measured);
+        const __m256 py = _mm256_blendv_ps(nan, _mm256_div_ps(_mm256_mul_ps(ym, z), fy), measured);
+        const __m256 pz = _mm256_blendv_ps(nan, z, measured);
+        const __m256 ax = _mm256_permutevar8x32_ps(px, perm_x);
+        const __m256 ay = _mm256_permutevar8x32_ps(py, perm_y);
+        const __m256 az = _mm256_permutevar8x32_ps(pz, perm_z);
+        float* xyz = cloud + 3 * x;
+        _mm256_storeu_ps(xyz, _mm256_blend_ps(_mm256_blend_ps(ax, ay, 0x92), az, 0x24));
+        _mm256_storeu_ps(xyz + 8, _mm256_blend_ps(_mm256_blend_ps(ax, ay, 0x24), az, 0x49));
+        _mm256_storeu_ps(xyz + 16, _mm256_blend_ps(_mm256_blend_ps(ax, ay, 0x49), az, 0x92));
+        // SPEC 1a per frame: x_c, range-tested as a float before the truncating conversion.
+        const __m256 map_x = _mm256_loadu_ps(project.map_x + i);
+        const __m256i yc = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(project.y_c + i));
+        const __m256 xcf = _mm256_add_ps(_mm256_mul_ps(_mm256_add_ps(map_x, _mm256_div_ps(shift_m, z)), cfx), cx_half);
+        const __m256 inside =
+            _mm256_and_ps(_mm256_cmp_ps(xcf, minus_one, _CMP_GT_OQ), _mm256_cmp_ps(xcf, cw, _CMP_LT_OQ));
+        const __m256i valid = _mm256_castps_si256(
+            _mm256_and_ps(_mm256_and_ps(measured, inside), _mm256_castsi256_ps(_mm256_cmpgt_epi32(yc, none))));
+        const __m256i xc = _mm256_cvttps_epi32(_mm256_and_ps(_mm256_castsi256_ps(valid), xcf));
+        const __m256i packed = _mm256_or_si256(_mm256_slli_epi32(yc, 16), xc);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(position + x), _mm256_blendv_epi8(none, packed, valid));
+        const __m256i flat = _mm256_add_epi32(_mm256_mullo_epi32(yc, vcolour_width), xc);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(index + x), _mm256_blendv_epi8(none, flat, valid));
+        lo = _mm256_min_epi32(lo, _mm256_blendv_epi8(_mm256_set1_epi32(empty_span.lo), yc, valid));
+        hi = _mm256_max_epi32(hi, _mm256_blendv_epi8(_mm256_set1_epi32(empty_span.hi), yc, valid));
+      }
+      for (; x < c1; ++x) {  // the tail of a width that is not a multiple of eight, as map_rows does it
+        const std::size_t i = row_start + static_cast<std::size_t>(x);
+        const float z = raw[x - c0];
+        const bool measured = sample[i] != no_position && is_measurement(z, z_min, z_max);
+        std::int32_t p = no_position;
+        if (measured) {
+          undistorted[x] = z;
+          cloud[3 * x + 0] = ((static_cast<float>(x) - d.cx) * z) / d.fx;
+          cloud[3 * x + 1] = ((static_cast<float>(y) - d.cy) * z) / d.fy;
+          cloud[3 * x + 2] = z;
+          p = project(x, y, i, z);
+        } else {
+          undistorted[x] = 0.0f;
+          cloud[3 * x + 0] = cloud[3 * x + 1] = cloud[3 * x + 2] = std::numeric_limits<float>::quiet_NaN();
+        }
+        position[x] = p;
+        if (p != no_position) {
+          const int yc = position_y(p);
+          index[x] = static_cast<std::int32_t>(yc * colour_width + position_x(p));
+          span.lo = yc < span.lo ? yc : span.lo;
+          span.hi = yc > span.hi ? yc : span.hi;
+        } else {
+          index[x] = -1;
+        }
+      }
+    }
+    alignas(32) std::int32_t l[8], h[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(l), lo);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(h), hi);
+    for (int k = 0; k < 8; ++k) {
+      span.lo = l[k] < span.lo ? l[k] : span.lo;
+      span.hi = h[k] > span.hi ? h[k] : span.hi;
+    }
+    out.rows[y] = span;
+    for (int x = 0; x < width; ++x) {
+      const std::int32_t p = position[x];
+      if constexpr (ColourNow) prefetch_colour<Channels>(colour, position, x + colour_prefetch_distance, width);
+      std::uint8_t* to = registered + static_cast<std::size_t>(x) * Channels;
+      if (p == no_position) {
+        clear_colour<Channels>(to);
+        if (classes) classes[x] = 0;
+      } else if constexpr (ColourNow) {
+        const std::uint8_t cls = copy_colour<Channels>(colour, p, to, lut);
+        if (classes) classes[x] = cls;
+      }
+    }
+  }
+}
+#endif
+
 // Calls visit(y, x, position) for every depth pixel whose colour row y_c lies in [lo, hi]; only
 // depth rows whose span reaches that range are scanned.
 template <typename Visit>
@@ -276,6 +439,71 @@ void for_positions_in_rows(const std::int32_t* position, const RowSpan* rows, in
       visit(y, x, p[x]);
     }
   }
+}
+
+// Rows and columns of padding (+inf) around a band's cells in occlusion_band's scratch.
+constexpr int occlusion_pad_rows = 1, occlusion_pad_columns = 2;
+
+// The minimum of the 5x3 cells centred on `centre` (rows one stride apart): the z-buffer value
+// at that cell, the rest of the window lying in padding or cells that stay +inf.
+inline float window_min(const float* centre, std::size_t stride) {
+  const float* a = centre - stride - 2;
+  const float* b = centre - 2;
+  const float* c = centre + stride - 2;
+#if defined(__SSE2__)
+  __m128 m = _mm_min_ps(_mm_min_ps(_mm_loadu_ps(a), _mm_loadu_ps(b)), _mm_loadu_ps(c));
+  m = _mm_min_ps(m, _mm_movehl_ps(m, m));
+  m = _mm_min_ss(m, _mm_shuffle_ps(m, m, 1));
+  const float four = _mm_cvtss_f32(m);
+#else
+  float four = a[0];
+  for (int k = 0; k < 4; ++k) {
+    four = a[k] < four ? a[k] : four;
+    four = b[k] < four ? b[k] : four;
+    four = c[k] < four ? c[k] : four;
+  }
+#endif
+  float fifth = a[4] < b[4] ? a[4] : b[4];
+  fifth = c[4] < fifth ? c[4] : fifth;
+  return fifth < four ? fifth : four;
+}
+
+// Pass 2 with the filter and without the z-buffer output, over colour rows [r0, r1). The
+// occlusion test reads the z-buffer only at each pixel's own cell, and zbuf(x_c, y_c) is the
+// minimum z of the positions within +-2 columns and +-1 row of it. So each position scatters its
+// z to its own cell only (1 update instead of 15), and each pixel then takes the minimum over the
+// 5x3 cells around its own: the same value, exactly (min is exact and order-independent for
+// positive floats). `scratch` holds r1 - r0 + 2 rows of colour_width + 4 cells (one padding row
+// above and below, two padding columns each side); it is +inf on entry and left +inf on return
+// (only the cells written are reset), so it is cleared once per plan, not per band.
+template <int Channels>
+void occlusion_band(const std::int32_t* position, const RowSpan* rows, const HostView& scratch,
+                    const ConstHostView& colour, const SegmentTable& lut, const RegistrationViews& out, int r0,
+                    int r1) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const int dw = out.undistorted.width, dh = out.undistorted.height;
+  const std::size_t stride = scratch.stride / sizeof(float);
+  const auto cell = [&](std::int32_t p) {
+    return scratch.row_as<float>(position_y(p) - r0 + occlusion_pad_rows) + occlusion_pad_columns + position_x(p);
+  };
+  // Positions in rows r0-1 .. r1 have windows reaching the band.
+  for_positions_in_rows(position, rows, dw, dh, r0 - 1, r1, [&](int y, int x, std::int32_t p) {
+    const float z = out.undistorted.row_as<const float>(y)[x];
+    float& c = *cell(p);
+    c = z < c ? z : c;
+  });
+  for_positions_in_rows(position, rows, dw, dh, r0, r1 - 1, [&](int y, int x, std::int32_t p) {
+    const float z = out.undistorted.row_as<const float>(y)[x];
+    const float nearest = window_min(cell(p), stride);
+    std::uint8_t* to = out.registered.row(y) + static_cast<std::size_t>(x) * Channels;
+    std::uint8_t cls = 0;
+    if ((z - nearest) / z <= 0.01f)
+      cls = copy_colour<Channels>(colour, p, to, lut);
+    else
+      clear_colour<Channels>(to);
+    if (lut.table) out.class_mask.row(y)[x] = cls;
+  });
+  for_positions_in_rows(position, rows, dw, dh, r0 - 1, r1, [&](int, int, std::int32_t p) { *cell(p) = inf; });
 }
 
 // Pass 2 over colour rows [r0, r1): the band's z-buffer rows live in `scratch` (row v - r0 holds
