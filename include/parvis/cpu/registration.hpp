@@ -480,30 +480,84 @@ template <int Channels>
 void occlusion_band(const std::int32_t* position, const RowSpan* rows, const HostView& scratch,
                     const ConstHostView& colour, const SegmentTable& lut, const RegistrationViews& out, int r0,
                     int r1) {
+  // Everything the loops use is a local: the loops store bytes, which may alias any member the
+  // compiler would otherwise reload after every store.
   const float inf = std::numeric_limits<float>::infinity();
   const int dw = out.undistorted.width, dh = out.undistorted.height;
   const std::size_t stride = scratch.stride / sizeof(float);
-  const auto cell = [&](std::int32_t p) {
-    return scratch.row_as<float>(position_y(p) - r0 + occlusion_pad_rows) + occlusion_pad_columns + position_x(p);
+  const int top = r0 - occlusion_pad_rows;  // colour row of the scratch's first row
+  float* const cells = scratch.row_as<float>(0) + occlusion_pad_columns;
+  const auto cell = [cells, stride, top](std::int32_t p) {
+    return cells + static_cast<std::size_t>(position_y(p) - top) * stride + static_cast<std::size_t>(position_x(p));
   };
-  // Positions in rows r0-1 .. r1 have windows reaching the band.
-  for_positions_in_rows(position, rows, dw, dh, r0 - 1, r1, [&](int y, int x, std::int32_t p) {
-    const float z = out.undistorted.row_as<const float>(y)[x];
-    float& c = *cell(p);
-    c = z < c ? z : c;
-  });
-  for_positions_in_rows(position, rows, dw, dh, r0, r1 - 1, [&](int y, int x, std::int32_t p) {
-    const float z = out.undistorted.row_as<const float>(y)[x];
-    const float nearest = window_min(cell(p), stride);
-    std::uint8_t* to = out.registered.row(y) + static_cast<std::size_t>(x) * Channels;
-    std::uint8_t cls = 0;
-    if ((z - nearest) / z <= 0.01f)
-      cls = copy_colour<Channels>(colour, p, to, lut);
-    else
-      clear_colour<Channels>(to);
-    if (lut.table) out.class_mask.row(y)[x] = cls;
-  });
-  for_positions_in_rows(position, rows, dw, dh, r0 - 1, r1, [&](int, int, std::int32_t p) { *cell(p) = inf; });
+  const std::uint8_t* const depth_base = out.undistorted.data;
+  const std::size_t depth_stride = out.undistorted.stride;
+  const auto z_row = [depth_base, depth_stride](int y) {
+    return reinterpret_cast<const float*>(depth_base + static_cast<std::size_t>(y) * depth_stride);
+  };
+  // Positions in rows r0-1 .. r1 have windows reaching the band; the band's own are r0 .. r1-1.
+  const unsigned reach = static_cast<unsigned>(r1 - top), own = static_cast<unsigned>(r1 - r0);
+  const auto reaches = [top, reach](std::int32_t p) {
+    return p != no_position && static_cast<unsigned>(position_y(p) - top) <= reach;
+  };
+  const auto owned = [r0, own](std::int32_t p) {
+    return p != no_position && static_cast<unsigned>(position_y(p) - r0) < own;
+  };
+  for (int y = 0; y < dh; ++y) {
+    if (rows[y].hi < top || rows[y].lo > r1) continue;
+    const std::int32_t* p = position + static_cast<std::size_t>(y) * static_cast<std::size_t>(dw);
+    const float* z = z_row(y);
+    for (int x = 0; x < dw; ++x) {
+      if (!reaches(p[x])) continue;
+      float& c = *cell(p[x]);
+      c = z[x] < c ? z[x] : c;
+    }
+  }
+  const std::uint8_t* const colour_base = colour.data;
+  const std::size_t colour_stride = colour.stride;
+  const std::uint8_t* const table = lut.table;
+  const unsigned shift0 = lut.shifts.shift0, shift1 = lut.shifts.shift1, shift2 = lut.shifts.shift2;
+  const unsigned bits12 = lut.shifts.bits12, bits2 = lut.shifts.bits2;
+  for (int y = 0; y < dh; ++y) {
+    if (rows[y].hi < r0 || rows[y].lo > r1 - 1) continue;
+    const std::int32_t* p = position + static_cast<std::size_t>(y) * static_cast<std::size_t>(dw);
+    const float* z = z_row(y);
+    std::uint8_t* registered = out.registered.row(y);
+    std::uint8_t* classes = table ? out.class_mask.row(y) : nullptr;
+    for (int x = 0; x < dw; ++x) {
+#if defined(__GNUC__) || defined(__clang__)
+      if (x + colour_prefetch_distance < dw) {
+        const std::int32_t ahead = p[x + colour_prefetch_distance];
+        if (owned(ahead))
+          __builtin_prefetch(colour_base + static_cast<std::size_t>(position_y(ahead)) * colour_stride +
+                             static_cast<std::size_t>(position_x(ahead)) * Channels);
+      }
+#endif
+      const std::int32_t q = p[x];
+      if (!owned(q)) continue;
+      const float nearest = window_min(cell(q), stride);
+      std::uint8_t* to = registered + static_cast<std::size_t>(x) * Channels;
+      std::uint8_t cls = 0;
+      if ((z[x] - nearest) / z[x] <= 0.01f) {
+        const std::uint8_t* from = colour_base + static_cast<std::size_t>(position_y(q)) * colour_stride +
+                                   static_cast<std::size_t>(position_x(q)) * Channels;
+        std::memcpy(to, from, Channels);
+        if (table)
+          cls = table[(static_cast<std::uint32_t>(from[0] >> shift0) << bits12) |
+                      (static_cast<std::uint32_t>(from[1] >> shift1) << bits2) |
+                      static_cast<std::uint32_t>(from[2] >> shift2)];
+      } else {
+        std::memset(to, 0, Channels);
+      }
+      if (classes) classes[x] = cls;
+    }
+  }
+  for (int y = 0; y < dh; ++y) {
+    if (rows[y].hi < top || rows[y].lo > r1) continue;
+    const std::int32_t* p = position + static_cast<std::size_t>(y) * static_cast<std::size_t>(dw);
+    for (int x = 0; x < dw; ++x)
+      if (reaches(p[x])) *cell(p[x]) = inf;
+  }
 }
 
 // Pass 2 over colour rows [r0, r1): the band's z-buffer rows live in `scratch` (row v - r0 holds
