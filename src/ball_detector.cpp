@@ -59,8 +59,8 @@ std::vector<BallDetection> BallDetector::detect(const Image& class_mask, const I
   std::vector<BallDetection> balls;
   for (const Region& r : regions) {
     if (r.valid_points == 0) continue;
-    const Eigen::Vector3f mean(static_cast<float>(r.centroid_X), static_cast<float>(r.centroid_Y),
-                               static_cast<float>(r.centroid_Z));
+    const Eigen::Vector3f mean(static_cast<float>(mirrored_ ? -r.centroid_X : r.centroid_X),
+                               static_cast<float>(r.centroid_Y), static_cast<float>(r.centroid_Z));
     const float range = mean.norm();
     if (!(range > 0)) continue;
     // Pixels sample the visible cap uniformly in image area, whose mean depth lies 2r/3 in front of

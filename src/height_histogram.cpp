@@ -78,6 +78,9 @@ void HeightHistogramPlan::run(const Executor& executor, const Image& cloud, cons
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) binning.r[3 * i + j] = r(i, j);
     binning.t[i] = robot_from_camera.translation()(i);
+    // A mirrored cloud's X is the optical X negated; negating the column that multiplies it is
+    // exact in float, so the bins are those of the unmirrored cloud.
+    if (mirrored_cloud_) binning.r[3 * i] = -binning.r[3 * i];
   }
   binning.cell = g.cell;
   binning.x_max = g.x_max;

@@ -43,6 +43,9 @@ Perception::Perception(const Executor& executor, const CameraModel& model, const
              with_bits(config_.ball, class_bits_of(lut, config_.ball_classes))),
       obstacles_(executor, config_.obstacles) {
   config_.ball = balls_.config();
+  // The Kinect v2 factory model works on libfreenect2's mirrored images (SPEC 1a).
+  balls_.set_mirrored_cloud(model.is_kinect_v2());
+  obstacles_.set_mirrored_cloud(model.is_kinect_v2());
   require(format_matches_order(config_.registration.colour_format, lut.order()), "Perception", "lut",
           std::string("was built for ") + (lut.order() == ChannelOrder::bgr ? "BGR" : "RGB") +
               " but the colour format is " + to_string(config_.registration.colour_format));

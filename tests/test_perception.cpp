@@ -85,6 +85,27 @@ TEST_P(PerceptionTest, BallAboveTheCameraIsReportedWithItsHeight) {
   EXPECT_NEAR(d.balls[0].height, 900.0f, 30.0f);
 }
 
+TEST_P(PerceptionTest, KinectV2FactoryModelOnMirroredFramesEndToEnd) {
+  // Rig::kinect_v2() renders libfreenect2-style mirrored frames; camera_model() gives the factory
+  // model (SPEC 1a), whose cloud is mirrored too: the detections must still land on the truth.
+  const parvis::sim::Renderer renderer(parvis::sim::Rig::kinect_v2());
+  const Rendered r{renderer.render(parvis::sim::default_scene(), 0), parvis::sim::camera_model(renderer.rig())};
+  ASSERT_TRUE(r.model.is_kinect_v2());
+  const Detections d = detect(ex(), r);
+  ASSERT_EQ(d.balls.size(), 2u);
+  for (const auto& b : d.balls) {
+    const auto& t = b.in_air ? truth("ball_air") : truth("ball_ground");
+    EXPECT_LT((b.robot - t.centre_robot).norm(), 60.0f) << t.name;
+  }
+  ASSERT_EQ(d.obstacles.size(), 3u);
+  for (const auto& o : d.obstacles) {
+    double best = 1e9;
+    for (const char* candidate : {"robot_magenta", "robot_cyan", "person"})
+      best = std::min(best, static_cast<double>((o.position - truth(candidate).centre_robot.head<2>()).norm()));
+    EXPECT_LT(best, 150.0);
+  }
+}
+
 TEST_P(PerceptionTest, EveryStageIsTimed) {
   const Detections d = detect(ex(), default_frame());
   ASSERT_FALSE(d.stages.empty());

@@ -38,6 +38,9 @@ class BallDetector {
                                     const Eigen::Isometry3f& robot_from_camera);
 
   const BallDetectorConfig& config() const { return config_; }
+  // Clouds from left-right mirrored images (the Kinect v2 factory model): X is negated on reading,
+  // so BallDetection::camera is in the true optical frame.
+  void set_mirrored_cloud(bool mirrored) { mirrored_ = mirrored; }
   // Intermediate images of the last frame, for debug pictures.
   const Image& selected() const { return selected_; }
   const Image& morphed() const { return morphed_; }
@@ -46,6 +49,7 @@ class BallDetector {
  private:
   Executor executor_;
   float focal_px_;
+  bool mirrored_ = false;
   BallDetectorConfig config_;
   Image selected_, morphed_, labels_;
   MorphologyPlan morphology_;

@@ -48,8 +48,14 @@ class HeightHistogramPlan {
 
   const GroundGrid& grid() const { return grid_; }
 
+  // The cloud comes from left-right mirrored images (the Kinect v2 factory model of SPEC 1a): its
+  // X is the optical X negated. The pose stays the camera's true, proper pose.
+  void set_mirrored_cloud(bool mirrored) { mirrored_cloud_ = mirrored; }
+  bool mirrored_cloud() const { return mirrored_cloud_; }
+
  private:
   GroundGrid grid_;
+  bool mirrored_cloud_ = false;
   const void* owner_ = nullptr;  // the executor the scratch below belongs to
   std::shared_ptr<std::vector<std::uint32_t>> cpu_bins_;
   Image counts_;  // OpenCL: bands * rows rows of cols counts

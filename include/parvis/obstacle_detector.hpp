@@ -38,6 +38,8 @@ class ObstacleDetector {
   std::vector<ObstacleDetection> detect(const Image& cloud, const Eigen::Isometry3f& robot_from_camera);
 
   const ObstacleDetectorConfig& config() const { return config_; }
+  // Clouds from left-right mirrored images (the Kinect v2 factory model): X is negated on reading.
+  void set_mirrored_cloud(bool mirrored) { histogram_.set_mirrored_cloud(mirrored); }
   // Intermediate grids of the last frame (cols x rows), for debug pictures.
   const std::vector<Image>& bands() const { return bands_; }
   const Image& class_map() const { return class_map_; }
