@@ -42,7 +42,7 @@ BallDetector::BallDetector(const Executor& executor, int width, int height, floa
   require(std::isfinite(focal_px) && focal_px > 0, "BallDetector", "focal_px", "must be finite and > 0");
 }
 
-std::vector<BallDetection> BallDetector::detect(const Image& class_mask, const Image& cloud,
+const std::vector<BallDetection>& BallDetector::detect(const Image& class_mask, const Image& cloud,
                                                 const Eigen::Isometry3f& robot_from_camera) {
   select_classes(executor_, class_mask, config_.class_bits, selected_);
   const Image* mask = &selected_;
@@ -56,7 +56,8 @@ std::vector<BallDetection> BallDetector::detect(const Image& class_mask, const I
 
   const float radius = 0.5f * config_.diameter_mm;
   const float camera_height = robot_from_camera.translation().z();
-  std::vector<BallDetection> balls;
+  std::vector<BallDetection>& balls = balls_;
+  balls.clear();
   for (const Region& r : regions) {
     if (r.valid_points == 0) continue;
     const Eigen::Vector3f mean(static_cast<float>(mirrored_ ? -r.centroid_X : r.centroid_X),

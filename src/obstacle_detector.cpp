@@ -48,7 +48,7 @@ ObstacleDetector::ObstacleDetector(const Executor& executor, ObstacleDetectorCon
   kinds_ = executor.allocate(w, h, PixelFormat::xyz_f32);
 }
 
-std::vector<ObstacleDetection> ObstacleDetector::detect(const Image& cloud,
+const std::vector<ObstacleDetection>& ObstacleDetector::detect(const Image& cloud,
                                                         const Eigen::Isometry3f& robot_from_camera) {
   const GroundGrid& g = config_.grid;
   const Eigen::Vector3f camera = robot_from_camera.translation();
@@ -61,7 +61,8 @@ std::vector<ObstacleDetection> ObstacleDetector::detect(const Image& cloud,
   const std::vector<Region>& weighted = ccl_.label_and_measure(binary_, labels_, &weighted_, config_.min_cells);
   const std::vector<Region>& kinds = regions_.compute(labels_, &kinds_, config_.min_cells);
 
-  std::vector<ObstacleDetection> obstacles;
+  std::vector<ObstacleDetection>& obstacles = obstacles_;
+  obstacles.clear();
   for (std::size_t i = 0; i < weighted.size(); ++i) {
     const Region& w = weighted[i];
     const Region& k = kinds[i];

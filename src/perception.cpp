@@ -65,10 +65,10 @@ void Perception::set_field_pose(const Eigen::Isometry3f& field_from_robot) {
   has_field_pose_ = true;
 }
 
-Detections Perception::process(const Image& depth, const Image& colour) {
+const Detections& Perception::process(const Image& depth, const Image& colour) {
   registration_.run(depth, colour, device_lut_);
-  Detections out;
-  out.balls = balls_.detect(registration_.class_mask(), registration_.point_cloud(), pose_);
+  Detections& out = detections_;
+  out.balls = balls_.detect(registration_.class_mask(), registration_.point_cloud(), pose_);  // reuses capacity
   out.obstacles = obstacles_.detect(registration_.point_cloud(), pose_);
   auto is_a_ball = [&](const ObstacleDetection& o) {
     for (const auto& b : out.balls)
@@ -88,7 +88,7 @@ Detections Perception::process(const Image& depth, const Image& colour) {
   return out;
 }
 
-Detections Perception::process(const ConstHostView& depth, const ConstHostView& colour) {
+const Detections& Perception::process(const ConstHostView& depth, const ConstHostView& colour) {
   if (depth_upload_.empty() || depth_upload_.width() != depth.width || depth_upload_.height() != depth.height ||
       depth_upload_.format() != depth.format)
     depth_upload_ = executor_.allocate(depth.width, depth.height, depth.format);

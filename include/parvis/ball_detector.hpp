@@ -33,8 +33,9 @@ class BallDetector {
   BallDetector(const Executor& executor, int width, int height, float focal_px, BallDetectorConfig config = {});
 
   // class_mask: u8 LUT class masks at depth size; cloud: xyz_f32 camera-frame points (NaN = none).
-  // Waits for the frame's result.
-  std::vector<BallDetection> detect(const Image& class_mask, const Image& cloud,
+  // Waits for the frame's result; the list lives in the detector until the next detect() (warm
+  // frames allocate nothing).
+  const std::vector<BallDetection>& detect(const Image& class_mask, const Image& cloud,
                                     const Eigen::Isometry3f& robot_from_camera);
 
   const BallDetectorConfig& config() const { return config_; }
@@ -52,6 +53,7 @@ class BallDetector {
   bool mirrored_ = false;
   BallDetectorConfig config_;
   Image selected_, morphed_, labels_;
+  std::vector<BallDetection> balls_;
   MorphologyPlan morphology_;
   ConnectedComponents ccl_;
 };

@@ -34,8 +34,9 @@ class ObstacleDetector {
  public:
   ObstacleDetector(const Executor& executor, ObstacleDetectorConfig config = {});
 
-  // cloud: xyz_f32 camera-frame points of any size. Waits for the frame's result.
-  std::vector<ObstacleDetection> detect(const Image& cloud, const Eigen::Isometry3f& robot_from_camera);
+  // cloud: xyz_f32 camera-frame points of any size. Waits for the frame's result; the list lives in
+  // the detector until the next detect() (warm frames allocate nothing).
+  const std::vector<ObstacleDetection>& detect(const Image& cloud, const Eigen::Isometry3f& robot_from_camera);
 
   const ObstacleDetectorConfig& config() const { return config_; }
   // Clouds from left-right mirrored images (the Kinect v2 factory model): X is negated on reading.
@@ -53,6 +54,7 @@ class ObstacleDetector {
   ObstacleDetectorConfig config_;
   std::vector<Image> bands_;
   Image class_map_, object_map_, filtered_, binary_, labels_, weighted_, kinds_;
+  std::vector<ObstacleDetection> obstacles_;
   HeightHistogramPlan histogram_;
   GaussianPlan gaussian_;
   ConnectedComponents ccl_;

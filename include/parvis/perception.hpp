@@ -46,9 +46,10 @@ class Perception {
 
   // depth: u16 or f32 mm at the depth camera's size; colour: config.registration.colour_format at
   // the colour camera's size; both Images on this executor (wrap host memory to avoid copies).
-  Detections process(const Image& depth, const Image& colour);
-  // The same from host memory: copied into device images the plan owns (no allocation per frame).
-  Detections process(const ConstHostView& depth, const ConstHostView& colour);
+  // The result lives in the plan until the next process(); warm frames allocate nothing.
+  const Detections& process(const Image& depth, const Image& colour);
+  // The same from host memory: copied into device images the plan owns.
+  const Detections& process(const ConstHostView& depth, const ConstHostView& colour);
 
   void set_pose(const Eigen::Isometry3f& robot_from_camera);
   // field <- robot from the robot's localisation (field frame: origin at the centre spot, x along
@@ -75,6 +76,7 @@ class Perception {
   BallDetector balls_;
   ObstacleDetector obstacles_;
   Image depth_upload_, colour_upload_;
+  Detections detections_;
 };
 
 }  // namespace parvis
