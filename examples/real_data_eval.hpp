@@ -94,8 +94,8 @@ struct BallSizeModel {
 };
 
 struct BallEvalOptions {
-  parvis::LutBits bits{5, 5, 5};
-  parvis::SampleOptions samples{1, 0.2};
+  parvis::LutBits bits{6, 6, 6};
+  parvis::SampleOptions samples{2, 0.5};
   double ellipse_scale = 0.9;  // of the box's inscribed ellipse taken as ball pixels (edges blend)
   int background_margin = 4;   // pixels around each ball box that are neither ball nor background
   // Five images sample the ball's colours sparsely: the held-out ball's colours fall between the

@@ -53,7 +53,7 @@ TEST_P(RealDataEvalTest, MslBallsLeaveOneImageOut) {
   EXPECT_EQ(tp, e.true_positives);
   EXPECT_EQ(fp, e.false_positives);
   EXPECT_GE(e.recall(), 0.5) << e.true_positives << " of " << e.balls;
-  EXPECT_GE(e.precision(), 0.5) << e.true_positives << " TP, " << e.false_positives << " FP";
+  EXPECT_GE(e.precision(), 0.6) << e.true_positives << " TP, " << e.false_positives << " FP";
 }
 
 // LUTs trained on boxes moved 120 px up (a patch of field, robot or wall instead of the ball) find
