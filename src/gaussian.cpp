@@ -81,14 +81,18 @@ void GaussianPlan::run(const Executor& executor, const Image& in, const Image& o
     const HostView dst = detail::cpu_view(out);
     cpu.submit("gaussian", [&cpu, src, mid, dst, rx, ry, input_u8, wx = weights_x_, wy = weights_y_, in, out,
                             keep = intermediate_] {
-      cpu.parallel_rows(src.height, [&](int y0, int y1) {
-        if (input_u8)
-          cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1);
-        else
-          cpu::gaussian_rows_horizontal<float>(src, wx->data(), rx, mid, y0, y1);
-      });
       cpu.parallel_rows(
-          src.height, [&](int y0, int y1) { cpu::gaussian_rows_vertical(as_const(mid), wy->data(), ry, dst, y0, y1); });
+          src.height,
+          [&](int y0, int y1) {
+            if (input_u8)
+              cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1);
+            else
+              cpu::gaussian_rows_horizontal<float>(src, wx->data(), rx, mid, y0, y1);
+          },
+          detail::pixels(src));
+      cpu.parallel_rows(
+          src.height, [&](int y0, int y1) { cpu::gaussian_rows_vertical(as_const(mid), wy->data(), ry, dst, y0, y1); },
+          detail::pixels(src));
     });
     return;
   }
@@ -126,7 +130,8 @@ void threshold(const Executor& executor, const Image& in, const Image& out, floa
     const ConstHostView src = as_const(detail::cpu_view(in));
     const HostView dst = detail::cpu_view(out);
     cpu.submit("threshold", [&cpu, src, dst, value, in, out] {
-      cpu.parallel_rows(src.height, [&](int y0, int y1) { cpu::threshold_rows(src, value, dst, y0, y1); });
+      cpu.parallel_rows(
+          src.height, [&](int y0, int y1) { cpu::threshold_rows(src, value, dst, y0, y1); }, detail::pixels(src));
     });
     return;
   }

@@ -104,25 +104,31 @@ void HeightHistogramPlan::run(const Executor& executor, const Image& cloud, cons
         "height_hist", [&cpu, points, planes, binning, chunks, bins_per_chunk, scratch = cpu_bins_, cloud, bands] {
           std::uint32_t* all = scratch->data();
           // Each chunk counts into its own bins: no atomics, no sharing of cache lines between threads.
-          cpu.parallel_chunks(points.height, chunks, [&](int chunk, int y0, int y1) {
-            std::uint32_t* bins = all + static_cast<std::size_t>(chunk) * bins_per_chunk;
-            std::memset(bins, 0, bins_per_chunk * sizeof(std::uint32_t));
-            cpu::height_hist_rows(points, binning, bins, y0, y1);
-          });
+          cpu.parallel_chunks(
+              points.height, chunks,
+              [&](int chunk, int y0, int y1) {
+                std::uint32_t* bins = all + static_cast<std::size_t>(chunk) * bins_per_chunk;
+                std::memset(bins, 0, bins_per_chunk * sizeof(std::uint32_t));
+                cpu::height_hist_rows(points, binning, bins, y0, y1);
+              },
+              detail::pixels(points));
           // Integer sums: the chunk order cannot change them, but it is fixed anyway.
           const int cols = binning.cols;
-          cpu.parallel_rows(binning.bands * binning.rows, [&](int first, int end) {
-            for (int line = first; line < end; ++line) {
-              const int band = line / binning.rows;
-              auto* out = planes[static_cast<std::size_t>(band)].row_as<std::uint32_t>(line - band * binning.rows);
-              const std::uint32_t* in = all + static_cast<std::size_t>(line) * static_cast<std::size_t>(cols);
-              std::copy(in, in + cols, out);
-              for (int c = 1; c < chunks; ++c) {
-                const std::uint32_t* more = in + static_cast<std::size_t>(c) * bins_per_chunk;
-                for (int i = 0; i < cols; ++i) out[i] += more[i];
-              }
-            }
-          });
+          cpu.parallel_rows(
+              binning.bands * binning.rows,
+              [&](int first, int end) {
+                for (int line = first; line < end; ++line) {
+                  const int band = line / binning.rows;
+                  auto* out = planes[static_cast<std::size_t>(band)].row_as<std::uint32_t>(line - band * binning.rows);
+                  const std::uint32_t* in = all + static_cast<std::size_t>(line) * static_cast<std::size_t>(cols);
+                  std::copy(in, in + cols, out);
+                  for (int c = 1; c < chunks; ++c) {
+                    const std::uint32_t* more = in + static_cast<std::size_t>(c) * bins_per_chunk;
+                    for (int i = 0; i < cols; ++i) out[i] += more[i];
+                  }
+                }
+              },
+              bins_per_chunk * static_cast<std::size_t>(chunks));
         });
     return;
   }

@@ -55,12 +55,15 @@ void segment(const Executor& executor, const Image& colour, const DeviceLut& lut
     const std::uint8_t* table = detail::cpu_view(lut.table()).data;
     // Images are captured by value so their memory outlives the asynchronous task.
     cpu.submit("lut_segment", [&cpu, in, dst, table, shifts, class_bit, channels, colour, out, t = lut.table()] {
-      cpu.parallel_rows(in.height, [&](int y0, int y1) {
-        if (channels == 3)
-          cpu::lut_segment_rows<3>(in, table, shifts, class_bit, dst, y0, y1);
-        else
-          cpu::lut_segment_rows<4>(in, table, shifts, class_bit, dst, y0, y1);
-      });
+      cpu.parallel_rows(
+          in.height,
+          [&](int y0, int y1) {
+            if (channels == 3)
+              cpu::lut_segment_rows<3>(in, table, shifts, class_bit, dst, y0, y1);
+            else
+              cpu::lut_segment_rows<4>(in, table, shifts, class_bit, dst, y0, y1);
+          },
+          detail::pixels(in));
     });
     return;
   }

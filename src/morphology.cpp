@@ -40,12 +40,15 @@ void launch_pass(const Executor& executor, const Image& in, const Image& out, Mo
     const HostView dst = detail::cpu_view(out);
     // Images are captured by value so their memory outlives the asynchronous task.
     cpu.submit("morph_3of8", [&cpu, src, dst, erode, t, in, out] {
-      cpu.parallel_rows(src.height, [&](int y0, int y1) {
-        if (erode)
-          cpu::morph_rows<true>(src, dst, t, y0, y1);
-        else
-          cpu::morph_rows<false>(src, dst, t, y0, y1);
-      });
+      cpu.parallel_rows(
+          src.height,
+          [&](int y0, int y1) {
+            if (erode)
+              cpu::morph_rows<true>(src, dst, t, y0, y1);
+            else
+              cpu::morph_rows<false>(src, dst, t, y0, y1);
+          },
+          detail::pixels(src));
     });
     return;
   }

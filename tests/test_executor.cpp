@@ -2,12 +2,16 @@
 // order, profiling and the errors it raises.
 #include <cstdlib>
 #include <numeric>
+#include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 
 #include "backends.hpp"
 #include "parvis/error.hpp"
+#include "oracles/morphology_oracle.hpp"
 #include "parvis/lut_segment.hpp"
+#include "parvis/morphology.hpp"
 #include "test_images.hpp"
 
 using parvis::Error;
@@ -173,6 +177,63 @@ TEST(ExecutorSelection, CpuExecutorsShareThreadsAndRunInOrder) {
     // The last fill is 49*64 mod 256 = 64: every channel in cell 1 -> index 0b010101 = 21, odd.
     EXPECT_EQ(back.row<std::uint8_t>(49)[99], 1);
   }
+}
+
+TEST(ExecutorSelection, SmallLoopsRunInlineInOrderWithExactResults) {
+  // Images below the backend's inline size run as one chunk on the submission thread, larger ones
+  // across the arena; the sizes straddle the threshold (2^16 pixels), results and order must not
+  // depend on which path a launch takes.
+  const Executor ex = Executor::cpu(2);
+  std::mt19937 rng(17);
+  for (const int side : {1, 7, 200, 255, 256, 300}) {
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(side) * side);
+    for (auto& m : mask) m = (rng() % 3 == 0) ? 0 : 255;
+    const parvis::Image in = ex.upload({mask.data(), side, side, static_cast<std::size_t>(side), PixelFormat::u8});
+    const parvis::Image first = ex.allocate(side, side, PixelFormat::u8);
+    const parvis::Image second = ex.allocate(side, side, PixelFormat::u8);
+    for (int threshold = 1; threshold <= 8; ++threshold) {
+      parvis::morph_3of8(ex, in, first, parvis::MorphOp::erode, threshold);
+      // Queued behind the erosion: it must not change what the erosion read, and the dilation
+      // after it must see the new input (all background stays background).
+      ex.fill(in, 0);
+      parvis::morph_3of8(ex, in, second, parvis::MorphOp::dilate, threshold);
+      HostImage a(side, side, PixelFormat::u8, 3), b(side, side, PixelFormat::u8, 3);
+      ex.download(first, a.view());
+      ex.download(second, b.view());
+      const auto expected = parvis_oracle::morph_3of8(mask, side, side, true, threshold);
+      for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) {
+          ASSERT_EQ(a.row<std::uint8_t>(y)[x], expected[static_cast<std::size_t>(y) * side + x])
+              << "side " << side << " t " << threshold << " at " << x << "," << y;
+          ASSERT_EQ(b.row<std::uint8_t>(y)[x], 0) << "side " << side << " t " << threshold;
+        }
+      ex.upload({mask.data(), side, side, static_cast<std::size_t>(side), PixelFormat::u8}, in);
+    }
+  }
+}
+
+TEST(ExecutorSelection, FinishWaitsForLaunchesFromOtherThreads) {
+  // Several threads launch on one executor; each thread's finish() and download see its own work.
+  const Executor ex = Executor::cpu(2);
+  std::vector<std::thread> threads;
+  std::vector<int> wrong(4, 0);
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      const int side = t % 2 ? 300 : 20;
+      const parvis::Image in = ex.allocate(side, side, PixelFormat::u8);
+      const parvis::Image out = ex.allocate(side, side, PixelFormat::u8);
+      HostImage back(side, side, PixelFormat::u8);
+      for (int round = 0; round < 30; ++round) {
+        const std::uint8_t value = round % 2 ? 255 : 0;
+        ex.fill(in, value);
+        parvis::morph_3of8(ex, in, out, parvis::MorphOp::erode, 3);
+        ex.finish();
+        ex.download(out, back.view());
+        wrong[static_cast<std::size_t>(t)] += back.row<std::uint8_t>(side - 1)[side - 1] != value;
+      }
+    });
+  for (auto& thread : threads) thread.join();
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(wrong[static_cast<std::size_t>(t)], 0) << "thread " << t;
 }
 
 #ifdef PARVIS_WITH_OPENCL

@@ -25,6 +25,37 @@ std::shared_ptr<tbb::task_arena> shared_arena(int threads) {
   return arena;
 }
 
+// How long the submission thread waits for the next launch, and finish() for the last one, before
+// they sleep. Pipelines launch kernels back to back and most kernels take tens of microseconds, so
+// these catch the common case; a sleep and its wake-up cost about as much again.
+constexpr std::chrono::microseconds worker_spin{50};
+constexpr std::chrono::microseconds finish_spin{100};
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// Spins until done() or until `limit` has passed; true when done() held. Reads the clock only every
+// few dozen checks, and yields the core now and then so that a spinning thread does not hold off a
+// worker that has the real work (this machine may have fewer cores than threads).
+template <typename Done>
+bool spin_until(const Done& done, std::chrono::microseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  for (unsigned i = 1;; ++i) {
+    if (done()) return true;
+    if (i % 64 == 0) {
+      if (std::chrono::steady_clock::now() >= deadline) return done();
+      std::this_thread::yield();
+    } else {
+      cpu_relax();
+    }
+  }
+}
+
 class HostStorage final : public Storage {
  public:
   HostStorage(const BackendImpl* owner, std::size_t bytes, std::uint8_t* data, bool owned)
@@ -55,7 +86,7 @@ CpuBackend::CpuBackend(int threads) {
 CpuBackend::~CpuBackend() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
+    stopping_.store(true);
   }
   wake_worker_.notify_all();
   worker_.join();
@@ -104,21 +135,34 @@ void CpuBackend::fill(const Image& image, std::uint8_t value) {
 }
 
 void CpuBackend::submit(const char* stage, std::function<void()> task) {
+  bool wake = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     queue_.push_back(Task{stage, std::move(task), profiling_});
+    submitted_.fetch_add(1, std::memory_order_release);
+    wake = worker_sleeping_;
   }
-  wake_worker_.notify_one();
+  // A spinning worker sees the count change; only a sleeping one needs the (costly) notification.
+  if (wake) wake_worker_.notify_one();
 }
 
 void CpuBackend::worker_loop() {
-  std::unique_lock<std::mutex> lock(mutex_);
+  std::uint64_t taken = 0;  // tasks this thread has popped; only it pops
+  const auto work_or_stop = [&] {
+    return submitted_.load(std::memory_order_acquire) != taken || stopping_.load(std::memory_order_acquire);
+  };
   for (;;) {
-    wake_worker_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+    spin_until(work_or_stop, worker_spin);
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (queue_.empty() && !stopping_.load()) {
+      worker_sleeping_ = true;
+      wake_worker_.wait(lock, [this] { return stopping_.load() || !queue_.empty(); });
+      worker_sleeping_ = false;
+    }
     if (queue_.empty()) return;  // stopping, and nothing left to run
     Task task = std::move(queue_.front());
     queue_.pop_front();
-    busy_ = true;
+    ++taken;
     lock.unlock();
     const auto start = std::chrono::steady_clock::now();
     std::exception_ptr failure;
@@ -128,17 +172,28 @@ void CpuBackend::worker_loop() {
       failure = std::current_exception();
     }
     const auto end = std::chrono::steady_clock::now();
+    task.run = nullptr;  // the closure's captures (images) are released before the task counts as done
     lock.lock();
     if (failure && !failure_) failure_ = failure;
     if (task.timed) timings_.push_back({task.stage, std::chrono::duration<double, std::milli>(end - start).count()});
-    busy_ = false;
-    if (queue_.empty()) wake_waiters_.notify_all();
+    completed_.fetch_add(1, std::memory_order_release);
+    if (waiters_ > 0) wake_waiters_.notify_all();
   }
 }
 
 void CpuBackend::finish() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  wake_waiters_.wait(lock, [this] { return queue_.empty() && !busy_; });
+  // Everything queued before this call; launches that other threads queue meanwhile are not waited for.
+  const std::uint64_t target = submitted_.load(std::memory_order_acquire);
+  const auto done = [&] { return completed_.load(std::memory_order_acquire) >= target; };
+  std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+  if (spin_until(done, finish_spin)) {
+    lock.lock();
+  } else {
+    lock.lock();
+    ++waiters_;
+    wake_waiters_.wait(lock, done);
+    --waiters_;
+  }
   if (failure_) {
     std::exception_ptr failure = failure_;
     failure_ = nullptr;

@@ -1,8 +1,15 @@
 #pragma once
 // The CPU backend: a oneTBB task arena for the data-parallel loops and one submission thread per
 // executor that runs launches in order, so that submitting never blocks the caller.
+//
+// Latency matters as much as throughput: a pipeline launches many kernels of tens of microseconds.
+// So the submission thread and finish() spin briefly before they sleep (back-to-back launches never
+// pay a futex wake-up), and loops whose work is small run as one chunk on the submission thread
+// instead of waking the arena's workers.
 
+#include <atomic>
 #include <condition_variable>
+#include <cstddef>
 #include <deque>
 #include <exception>
 #include <functional>
@@ -42,11 +49,22 @@ class CpuBackend final : public BackendImpl {
   // Queues `task` behind earlier submissions. A task that throws is reported by finish().
   void submit(const char* stage, std::function<void()> task);
 
+  // Below this many units of work (a launcher passes pixels, or points) a loop runs as one chunk on
+  // the calling thread: waking the workers and joining them costs more than the split saves.
+  static constexpr std::size_t inline_work = std::size_t{1} << 16;
+  static constexpr std::size_t unknown_work = static_cast<std::size_t>(-1);
+
   // Splits [0, rows) into one equal chunk per thread, run on the arena: body(first_row, end_row).
   // Row kernels cost the same per row, so a static split balances them without any stealing
-  // bookkeeping. Call it from a task.
+  // bookkeeping. `work` (e.g. rows * width) lets small loops run inline, as body(0, rows). Call it
+  // from a task.
   template <typename Body>
-  void parallel_rows(int rows, const Body& body) const {
+  void parallel_rows(int rows, const Body& body, std::size_t work = unknown_work) const {
+    if (rows <= 0) return;
+    if (runs_inline(rows, work)) {
+      body(0, rows);
+      return;
+    }
     char fork = 0, join = 0;
     PARVIS_TSAN_RELEASE(&fork);
     arena_->execute([&] {
@@ -63,17 +81,25 @@ class CpuBackend final : public BackendImpl {
   }
 
   // Runs body(chunk, first, end) over `chunks` fixed, equal chunks of [0, count): chunk indices
-  // are stable, so per-chunk partial results can be merged in a fixed order.
+  // are stable, so per-chunk partial results can be merged in a fixed order. Small work runs the
+  // same chunks one after the other on the calling thread.
   template <typename Body>
-  void parallel_chunks(int count, int chunks, const Body& body) const {
+  void parallel_chunks(int count, int chunks, const Body& body, std::size_t work = unknown_work) const {
+    const auto run_chunk = [&](int chunk) {
+      const long long first = static_cast<long long>(count) * chunk / chunks;
+      const long long end = static_cast<long long>(count) * (chunk + 1) / chunks;
+      body(chunk, static_cast<int>(first), static_cast<int>(end));
+    };
+    if (runs_inline(chunks, work)) {
+      for (int chunk = 0; chunk < chunks; ++chunk) run_chunk(chunk);
+      return;
+    }
     char fork = 0, join = 0;
     PARVIS_TSAN_RELEASE(&fork);
     arena_->execute([&] {
       tbb::parallel_for(0, chunks, [&](int chunk) {
         PARVIS_TSAN_ACQUIRE(&fork);
-        const long long first = static_cast<long long>(count) * chunk / chunks;
-        const long long end = static_cast<long long>(count) * (chunk + 1) / chunks;
-        body(chunk, static_cast<int>(first), static_cast<int>(end));
+        run_chunk(chunk);
         PARVIS_TSAN_RELEASE(&join);
       });
     });
@@ -86,6 +112,7 @@ class CpuBackend final : public BackendImpl {
     std::function<void()> run;
     bool timed;  // profiling was on when it was submitted
   };
+  bool runs_inline(int parts, std::size_t work) const { return threads_ == 1 || parts < 2 || work < inline_work; }
   void worker_loop();
 
   int threads_;
@@ -94,8 +121,13 @@ class CpuBackend final : public BackendImpl {
   std::condition_variable wake_worker_;
   std::condition_variable wake_waiters_;
   std::deque<Task> queue_;
-  bool busy_ = false;
-  bool stopping_ = false;
+  // Tasks queued and tasks done since construction, readable without the mutex so that the worker
+  // and finish() can spin on them; written under the mutex so that sleepers never miss a change.
+  std::atomic<std::uint64_t> submitted_{0};
+  std::atomic<std::uint64_t> completed_{0};
+  std::atomic<bool> stopping_{false};
+  bool worker_sleeping_ = false;
+  int waiters_ = 0;
   bool profiling_ = false;
   std::exception_ptr failure_;
   std::vector<StageTiming> timings_;
@@ -103,6 +135,10 @@ class CpuBackend final : public BackendImpl {
 };
 
 CpuBackend& cpu_backend(const Executor& executor);
+// The work hint of a per-pixel loop over `view`.
+inline std::size_t pixels(const ConstHostView& view) {
+  return static_cast<std::size_t>(view.width) * static_cast<std::size_t>(view.height);
+}
 // Host pointer to pixel (0, 0) of an image on the CPU backend, as a view.
 HostView cpu_view(const Image& image);
 
