@@ -26,10 +26,11 @@ std::shared_ptr<tbb::task_arena> shared_arena(int threads) {
 }
 
 // How long the submission thread waits for the next launch, and finish() for the last one, before
-// they sleep. Pipelines launch kernels back to back and most kernels take tens of microseconds, so
-// these catch the common case; a sleep and its wake-up cost about as much again.
-constexpr std::chrono::microseconds worker_spin{50};
-constexpr std::chrono::microseconds finish_spin{100};
+// they sleep. Short on purpose: a pipeline's launches follow each other within microseconds, and
+// the smallest tasks finish within a few, but a longer spin competes for the core with the thread
+// doing the work (measured: a 100 us finish() spin made gaussian/cpu/160x160 slower on 2 cores).
+constexpr std::chrono::microseconds worker_spin{20};
+constexpr std::chrono::microseconds finish_spin{10};
 
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
