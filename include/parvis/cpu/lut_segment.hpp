@@ -85,6 +85,11 @@ __attribute__((target("avx2"))) int lut_segment_span_avx2(const std::uint8_t* p,
   return x;
 }
 
+#endif
+
+#if defined(PARVIS_LUT_AVX2) && !defined(PARVIS_CPU_HAS_AVX2)
+#define PARVIS_CPU_HAS_AVX2 1
+// Shared by the CPU bodies that dispatch to AVX2 (each header may be included alone).
 inline bool cpu_has_avx2() {
   static const bool has = __builtin_cpu_supports("avx2");
   return has;

@@ -4,12 +4,28 @@
 //
 // Interior pixels go through a branch-free, vectorisable loop (see morph_rows); the first and last
 // rows and columns, where out-of-image neighbours must be skipped, through a bounds-tested scalar path.
+// On x86-64 CPUs with AVX2 (checked at run time; the library itself targets baseline x86-64) the
+// interior runs 32 pixels per step instead; both paths give the same bytes.
 
 #include <cstdint>
 
 #include "parvis/host_view.hpp"
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define PARVIS_MORPH_AVX2 1
+#endif
+
 namespace parvis::cpu {
+
+#if defined(PARVIS_MORPH_AVX2) && !defined(PARVIS_CPU_HAS_AVX2)
+#define PARVIS_CPU_HAS_AVX2 1
+// Shared by the CPU bodies that dispatch to AVX2 (each header may be included alone).
+inline bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
 
 // Is `value` a neighbour that votes for flipping a pixel under this operation?
 template <bool Erode>
@@ -45,6 +61,43 @@ inline std::uint8_t morph_pixel_checked(const ConstHostView& in, int x, int y, u
   return morph_result<Erode>(in.row(y)[x], count, threshold);
 }
 
+#ifdef PARVIS_MORPH_AVX2
+// 32 pixels as 0 / 1 bytes.
+__attribute__((target("avx2"))) inline __m256i morph_bits_avx2(const std::uint8_t* p, __m256i one) {
+  return _mm256_min_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)), one);
+}
+
+// Interior pixels x = 1, 2, ... of row `mid` (rows `up` and `down` exist) into `dst`, 32 per step,
+// while the step's right neighbours stay inside the row; returns how many pixels it did. The same counts as
+// the tile loop in morph_rows: nine 0/1 bytes summed, minus the pixel itself.
+template <bool Erode>
+__attribute__((target("avx2"))) int morph_interior_avx2(const std::uint8_t* up, const std::uint8_t* mid,
+                                                        const std::uint8_t* down, std::uint8_t* dst, int w,
+                                                        unsigned threshold) {
+  const __m256i one = _mm256_set1_epi8(1);
+  // Erosion keeps a pixel with more than 8 - t foreground neighbours; dilation sets one with at
+  // least t, i.e. more than t - 1. Counts are at most 8, so signed byte compares are exact.
+  const __m256i above = _mm256_set1_epi8(static_cast<char>(Erode ? 8 - threshold : threshold - 1));
+  int x = 1;
+  for (; x + 33 <= w; x += 32) {
+    const __m256i self = morph_bits_avx2(mid + x, one);
+    const __m256i column_left =
+        _mm256_add_epi8(_mm256_add_epi8(morph_bits_avx2(up + x - 1, one), morph_bits_avx2(mid + x - 1, one)),
+                        morph_bits_avx2(down + x - 1, one));
+    const __m256i column_right =
+        _mm256_add_epi8(_mm256_add_epi8(morph_bits_avx2(up + x + 1, one), morph_bits_avx2(mid + x + 1, one)),
+                        morph_bits_avx2(down + x + 1, one));
+    const __m256i centre_pair = _mm256_add_epi8(morph_bits_avx2(up + x, one), morph_bits_avx2(down + x, one));
+    const __m256i neighbours = _mm256_add_epi8(_mm256_add_epi8(column_left, column_right), centre_pair);
+    const __m256i many = _mm256_cmpgt_epi8(neighbours, above);
+    const __m256i is_set = _mm256_cmpeq_epi8(self, one);
+    const __m256i result = Erode ? _mm256_and_si256(is_set, many) : _mm256_or_si256(is_set, many);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + x), result);
+  }
+  return x - 1;
+}
+#endif
+
 template <bool Erode>
 void morph_rows(const ConstHostView& in, const HostView& out, unsigned threshold, int y0, int y1) {
   const int w = in.width;
@@ -68,7 +121,11 @@ void morph_rows(const ConstHostView& in, const HostView& out, unsigned threshold
     const std::uint8_t dilate_at_least = static_cast<std::uint8_t>(threshold);
     constexpr int tile = 256;
     std::uint8_t column[tile + 2];
-    for (int x0 = 1; x0 < w - 1; x0 += tile) {
+    int interior_done = 0;
+#ifdef PARVIS_MORPH_AVX2
+    if (cpu_has_avx2()) interior_done = morph_interior_avx2<Erode>(up, mid, down, dst, w, threshold);
+#endif
+    for (int x0 = 1 + interior_done; x0 < w - 1; x0 += tile) {
       const int n = w - 1 - x0 < tile ? w - 1 - x0 : tile;
       for (int i = 0; i < n + 2; ++i)
         column[i] = static_cast<std::uint8_t>(one_if_set(up[x0 - 1 + i]) + one_if_set(mid[x0 - 1 + i]) +
