@@ -10,7 +10,21 @@
 
 #include "parvis/host_view.hpp"
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define PARVIS_HEIGHT_HIST_AVX2 1
+#endif
+
 namespace parvis::cpu {
+
+#if defined(PARVIS_HEIGHT_HIST_AVX2) && !defined(PARVIS_CPU_HAS_AVX2)
+#define PARVIS_CPU_HAS_AVX2 1
+// Shared by the CPU bodies that dispatch to AVX2 (each header may be included alone).
+inline bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
 
 struct HeightBinning {
   float r[9];  // robot <- camera rotation, row-major
@@ -83,10 +97,90 @@ inline void height_hist_block(const float* __restrict xyz, int n, const HeightBi
   }
 }
 
+#ifdef PARVIS_HEIGHT_HIST_AVX2
+// Eight points per step: the floats of height_hist_block() in the same order, one IEEE operation per
+// intrinsic (a separate multiply and add, never a fused one; vector division and truncation round
+// every lane exactly like the scalar ones). Bins of the points that count are packed without
+// branches (most points of a real cloud are floor or out of the grid, at random, so a branch per
+// point mispredicts often) and then incremented. Returns how many points it did.
+__attribute__((target("avx2"))) inline int height_hist_span_avx2(const float* __restrict xyz, int n,
+                                                                 const HeightBinning& b, std::uint32_t* bins) {
+  const __m256 r0 = _mm256_set1_ps(b.r[0]), r1 = _mm256_set1_ps(b.r[1]), r2 = _mm256_set1_ps(b.r[2]);
+  const __m256 r3 = _mm256_set1_ps(b.r[3]), r4 = _mm256_set1_ps(b.r[4]), r5 = _mm256_set1_ps(b.r[5]);
+  const __m256 r6 = _mm256_set1_ps(b.r[6]), r7 = _mm256_set1_ps(b.r[7]), r8 = _mm256_set1_ps(b.r[8]);
+  const __m256 t0 = _mm256_set1_ps(b.t[0]), t1 = _mm256_set1_ps(b.t[1]), t2 = _mm256_set1_ps(b.t[2]);
+  const __m256 cell = _mm256_set1_ps(b.cell), x_max = _mm256_set1_ps(b.x_max), y_max = _mm256_set1_ps(b.y_max);
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 rows = _mm256_set1_ps(static_cast<float>(b.rows)), cols = _mm256_set1_ps(static_cast<float>(b.cols));
+  const __m256i rows_i = _mm256_set1_epi32(b.rows), cols_i = _mm256_set1_epi32(b.cols);
+  const __m256i bands = _mm256_set1_epi32(b.bands), zero_i = _mm256_setzero_si256();
+  // Lane i of the blends holds coordinate i of point perm[i]; these put the points back in order.
+  const __m256i x_order = _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5);
+  const __m256i y_order = _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6);
+  const __m256i z_order = _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7);
+  // Bins waiting to be incremented: the increments then run as one loop of independent stores.
+  constexpr int pending_points = 256;
+  std::int32_t pending[pending_points];
+  int queued = 0;
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const float* p = xyz + 3 * i;
+    const __m256 a = _mm256_loadu_ps(p), m = _mm256_loadu_ps(p + 8), c = _mm256_loadu_ps(p + 16);
+    // x of the 8 points sits in lanes 0, 3, 6 of a, 1, 4, 7 of m and 2, 5 of c; y and z likewise.
+    const __m256 X = _mm256_permutevar8x32_ps(_mm256_blend_ps(_mm256_blend_ps(a, m, 0x92), c, 0x24), x_order);
+    const __m256 Y = _mm256_permutevar8x32_ps(_mm256_blend_ps(_mm256_blend_ps(a, m, 0x24), c, 0x49), y_order);
+    const __m256 Z = _mm256_permutevar8x32_ps(_mm256_blend_ps(_mm256_blend_ps(a, m, 0x49), c, 0x92), z_order);
+    const __m256 x = _mm256_add_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(r0, X), _mm256_mul_ps(r1, Y)), _mm256_mul_ps(r2, Z)), t0);
+    const __m256 y = _mm256_add_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(r3, X), _mm256_mul_ps(r4, Y)), _mm256_mul_ps(r5, Z)), t1);
+    const __m256 z = _mm256_add_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(r6, X), _mm256_mul_ps(r7, Y)), _mm256_mul_ps(r8, Z)), t2);
+    const __m256 row = _mm256_div_ps(_mm256_sub_ps(x_max, x), cell);
+    const __m256 col = _mm256_div_ps(_mm256_sub_ps(y_max, y), cell);
+    // Ordered compares: NaN fails each, as in the scalar code.
+    const __m256 inside =
+        _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(row, zero, _CMP_GE_OQ), _mm256_cmp_ps(row, rows, _CMP_LT_OQ)),
+                      _mm256_and_ps(_mm256_cmp_ps(col, zero, _CMP_GE_OQ), _mm256_cmp_ps(col, cols, _CMP_LT_OQ)));
+    __m256i above = zero_i;  // minus the count of edges at or below z
+    for (int k = 0; k <= b.bands; ++k)
+      above = _mm256_add_epi32(above, _mm256_castps_si256(_mm256_cmp_ps(z, _mm256_set1_ps(b.edges[k]), _CMP_GE_OQ)));
+    above = _mm256_sub_epi32(zero_i, above);
+    const __m256i in_band = _mm256_andnot_si256(
+        _mm256_cmpeq_epi32(above, zero_i), _mm256_cmpgt_epi32(_mm256_add_epi32(bands, _mm256_set1_epi32(1)), above));
+    const __m256i counts = _mm256_and_si256(_mm256_castps_si256(inside), in_band);
+    // Out-of-range lanes may convert to garbage; they are dropped below.
+    const __m256i bin = _mm256_add_epi32(
+        _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(_mm256_sub_epi32(above, _mm256_set1_epi32(1)), rows_i),
+                                            _mm256_cvttps_epi32(row)),
+                           cols_i),
+        _mm256_cvttps_epi32(col));
+    // The bins of the lanes that count go to the front of `pending`, without a branch per lane.
+    alignas(32) std::int32_t lanes[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), bin);
+    const unsigned keep = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(counts)));
+    for (int lane = 0; lane < 8; ++lane) {
+      pending[queued] = lanes[lane];
+      queued += static_cast<int>((keep >> lane) & 1u);
+    }
+    if (queued > pending_points - 8) {
+      for (int q = 0; q < queued; ++q) ++bins[pending[q]];
+      queued = 0;
+    }
+  }
+  for (int q = 0; q < queued; ++q) ++bins[pending[q]];
+  return i;
+}
+#endif
+
 inline void height_hist_rows(const ConstHostView& cloud, const HeightBinning& b, std::uint32_t* bins, int y0, int y1) {
   for (int y = y0; y < y1; ++y) {
     const float* p = cloud.row_as<const float>(y);
-    for (int x0 = 0; x0 < cloud.width; x0 += block_points) {
+    int done = 0;
+#ifdef PARVIS_HEIGHT_HIST_AVX2
+    if (cpu_has_avx2()) done = height_hist_span_avx2(p, cloud.width, b, bins);
+#endif
+    for (int x0 = done; x0 < cloud.width; x0 += block_points) {
       const int n = cloud.width - x0 < block_points ? cloud.width - x0 : block_points;
       height_hist_block(p + 3 * x0, n, b, bins);
     }
