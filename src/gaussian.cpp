@@ -3,6 +3,7 @@
 #include "parvis/gaussian.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include "backend_impl.hpp"
 #include "cpu/cpu_backend.hpp"
@@ -81,6 +82,23 @@ void GaussianPlan::run(const Executor& executor, const Image& in, const Image& o
     const HostView dst = detail::cpu_view(out);
     cpu.submit("gaussian", [&cpu, src, mid, dst, rx, ry, input_u8, wx = weights_x_, wy = weights_y_, in, out,
                             keep = intermediate_] {
+      if (ry <= cpu::max_fused_radius) {
+        cpu.parallel_rows(
+            src.height,
+            [&](int y0, int y1) {
+              // Each thread's ring is allocated on its first use at a size and reused for every frame.
+              thread_local std::vector<float> ring;
+              const std::size_t floats = cpu::gaussian_scratch_floats(src.width, rx, ry);
+              if (ring.size() < floats) ring.resize(floats);
+              if (input_u8)
+                cpu::gaussian_rows_separable<std::uint8_t>(src, wx->data(), rx, wy->data(), ry, dst, y0, y1,
+                                                           ring.data());
+              else
+                cpu::gaussian_rows_separable<float>(src, wx->data(), rx, wy->data(), ry, dst, y0, y1, ring.data());
+            },
+            detail::pixels(src));
+        return;
+      }
       cpu.parallel_rows(
           src.height,
           [&](int y0, int y1) {
