@@ -3,6 +3,7 @@
 #include "parvis/gaussian.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include "backend_impl.hpp"
 #include "cpu/cpu_backend.hpp"
@@ -81,14 +82,35 @@ void GaussianPlan::run(const Executor& executor, const Image& in, const Image& o
     const HostView dst = detail::cpu_view(out);
     cpu.submit("gaussian", [&cpu, src, mid, dst, rx, ry, input_u8, wx = weights_x_, wy = weights_y_, in, out,
                             keep = intermediate_] {
-      cpu.parallel_rows(src.height, [&](int y0, int y1) {
-        if (input_u8)
-          cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1);
-        else
-          cpu::gaussian_rows_horizontal<float>(src, wx->data(), rx, mid, y0, y1);
-      });
+      if (ry <= cpu::max_fused_radius) {
+        cpu.parallel_rows(
+            src.height,
+            [&](int y0, int y1) {
+              // Each thread's ring is allocated on its first use at a size and reused for every frame.
+              thread_local std::vector<float> ring;
+              const std::size_t floats = cpu::gaussian_scratch_floats(src.width, rx, ry);
+              if (ring.size() < floats) ring.resize(floats);
+              if (input_u8)
+                cpu::gaussian_rows_separable<std::uint8_t>(src, wx->data(), rx, wy->data(), ry, dst, y0, y1,
+                                                           ring.data());
+              else
+                cpu::gaussian_rows_separable<float>(src, wx->data(), rx, wy->data(), ry, dst, y0, y1, ring.data());
+            },
+            detail::pixels(src));
+        return;
+      }
       cpu.parallel_rows(
-          src.height, [&](int y0, int y1) { cpu::gaussian_rows_vertical(as_const(mid), wy->data(), ry, dst, y0, y1); });
+          src.height,
+          [&](int y0, int y1) {
+            if (input_u8)
+              cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1);
+            else
+              cpu::gaussian_rows_horizontal<float>(src, wx->data(), rx, mid, y0, y1);
+          },
+          detail::pixels(src));
+      cpu.parallel_rows(
+          src.height, [&](int y0, int y1) { cpu::gaussian_rows_vertical(as_const(mid), wy->data(), ry, dst, y0, y1); },
+          detail::pixels(src));
     });
     return;
   }
@@ -126,7 +148,8 @@ void threshold(const Executor& executor, const Image& in, const Image& out, floa
     const ConstHostView src = as_const(detail::cpu_view(in));
     const HostView dst = detail::cpu_view(out);
     cpu.submit("threshold", [&cpu, src, dst, value, in, out] {
-      cpu.parallel_rows(src.height, [&](int y0, int y1) { cpu::threshold_rows(src, value, dst, y0, y1); });
+      cpu.parallel_rows(
+          src.height, [&](int y0, int y1) { cpu::threshold_rows(src, value, dst, y0, y1); }, detail::pixels(src));
     });
     return;
   }
