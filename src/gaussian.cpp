@@ -28,7 +28,9 @@ std::vector<float> gaussian_weights(double sigma) {
   std::vector<double> w(static_cast<std::size_t>(2 * radius + 1));
   double sum = 0.0;
   for (int i = -radius; i <= radius; ++i) {
-    const double v = std::exp(-static_cast<double>(i) * i / (2.0 * sigma * sigma));
+    // For a tiny sigma 2 sigma^2 underflows to 0 and the centre would be 0 / 0 = NaN; its
+    // weight is exp(0) = 1 whatever sigma is (the others become exp(-inf) = 0).
+    const double v = i == 0 ? 1.0 : std::exp(-static_cast<double>(i) * i / (2.0 * sigma * sigma));
     w[static_cast<std::size_t>(i + radius)] = v;
     sum += v;
   }

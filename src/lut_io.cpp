@@ -11,6 +11,7 @@
 //   .  4  CRC-32 (zlib) of every byte before it
 #include <cstring>
 #include <fstream>
+#include <ios>
 #include <iterator>
 
 #include "crc32.hpp"
@@ -91,11 +92,15 @@ Lut Lut::deserialize(const std::uint8_t* bytes, std::size_t size) {
   const std::uint8_t order = in.u8("channel order");
   const int b0 = in.u8("bits"), b1 = in.u8("bits"), b2 = in.u8("bits");
   const std::uint8_t classes = in.u8("class count");
-  in.take(3, "header");
+  const std::uint8_t* reserved = in.take(3, "header");
   require(order <= 1, "Lut::load", "file", "has an unknown channel order " + std::to_string(order));
   require(b0 >= 1 && b0 <= 8 && b1 >= 1 && b1 <= 8 && b2 >= 1 && b2 <= 8, "Lut::load", "file",
           "has channel bits outside 1..8");
   require(classes <= max_classes, "Lut::load", "file", "declares " + std::to_string(classes) + " classes (at most 8)");
+  // Reserved bytes must be zero, so a later version can give them a meaning and saving a loaded
+  // table gives back the same file.
+  require(reserved[0] == 0 && reserved[1] == 0 && reserved[2] == 0, "Lut::load", "file",
+          "has non-zero reserved header bytes");
   Lut lut(static_cast<ChannelOrder>(order), LutBits{b0, b1, b2});
   for (int k = 0; k < classes; ++k) {
     const std::uint8_t length = in.u8("class names");
@@ -130,7 +135,13 @@ void Lut::save(const std::string& path) const {
 Lut Lut::load(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   require(static_cast<bool>(file), "Lut::load", "path", "'" + path + "' cannot be opened");
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  } catch (const std::ios_base::failure& e) {
+    // libstdc++ reports a read error (a directory, an I/O error) by throwing from the iterator.
+    detail::throw_error("Lut::load: path '" + path + "' cannot be read (" + e.what() + ")");
+  }
   return deserialize(bytes.data(), bytes.size());
 }
 

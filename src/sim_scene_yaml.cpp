@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -16,6 +17,7 @@ namespace {
 
 constexpr const char* format_name = "parvis-sim-scene";
 constexpr int format_version = 1;
+constexpr std::size_t max_scene_objects = 1000000;  // as sim::Renderer checks
 
 [[noreturn]] void fail(const std::string& key, const std::string& problem) {
   parvis::detail::throw_error("sim scene: '" + key + "' " + problem);
@@ -45,7 +47,8 @@ std::string join(const std::string& path, const char* key) {
 float read_number(const cv::FileNode& node, const std::string& key) {
   if (!node.isReal() && !node.isInt()) fail(key, "must be a number");
   const double v = static_cast<double>(node);
-  if (!std::isfinite(v)) fail(key, "must be finite");
+  // A finite double beyond the float range (1e39) would become inf on conversion.
+  if (!std::isfinite(v) || std::fabs(v) > std::numeric_limits<float>::max()) fail(key, "must be finite");
   return static_cast<float>(v);
 }
 
@@ -196,6 +199,11 @@ Scene read_scene(const cv::FileNode& root) {
   const cv::FileNode objects = root["objects"];
   if (objects.empty()) fail("objects", "is missing");
   if (!objects.isSeq()) fail("objects", "must be a sequence");
+  // The renderer's limit, checked before anything is read so a hostile file cannot make the loader
+  // build a million objects first.
+  if (objects.size() >= max_scene_objects)
+    fail("objects", "has too many objects (" + std::to_string(objects.size()) + "; at most " +
+                        std::to_string(max_scene_objects - 1) + ")");
   for (int i = 0; i < static_cast<int>(objects.size()); ++i)
     s.objects.push_back(read_object(objects[i], "objects[" + std::to_string(i) + "]"));
   return s;
