@@ -24,7 +24,7 @@ int parse_threads(const std::string& text) {
   char* end = nullptr;
   const long value = std::strtol(text.c_str(), &end, 10);
   require(!text.empty() && *end == '\0' && value >= 0 && value <= 1024, "Executor", "spec",
-          "'cpu:" + text + "' needs a thread count between 0 and 1024");
+          [&] { return std::string("'cpu:" + text + "' needs a thread count between 0 and 1024"); });
   return static_cast<int>(value);
 }
 
@@ -104,8 +104,9 @@ std::string Executor::description() const {
 }
 
 Image Executor::allocate(int width, int height, PixelFormat format) const {
-  require(width >= 0 && height >= 0, "Executor::allocate", "size",
-          "must be non-negative, got " + std::to_string(width) + "x" + std::to_string(height));
+  require(width >= 0 && height >= 0, "Executor::allocate", "size", [&] {
+    return std::string("must be non-negative, got " + std::to_string(width) + "x" + std::to_string(height));
+  });
   const std::size_t row = static_cast<std::size_t>(width) * bytes_per_pixel(format);
   const std::size_t bytes = row * static_cast<std::size_t>(height);
   require(height == 0 || bytes / static_cast<std::size_t>(height) == row, "Executor::allocate", "size",
@@ -126,8 +127,11 @@ void Executor::upload(const ConstHostView& source, const Image& destination) con
   validate_view(source, "Executor::upload", "source");
   detail::require_image(*impl_, destination, source.format, "Executor::upload", "destination");
   require(source.width == destination.width() && source.height == destination.height(), "Executor::upload", "source",
-          "is " + std::to_string(source.width) + "x" + std::to_string(source.height) + " but the destination is " +
-              std::to_string(destination.width()) + "x" + std::to_string(destination.height()));
+          [&] {
+            return std::string("is " + std::to_string(source.width) + "x" + std::to_string(source.height) +
+                               " but the destination is " + std::to_string(destination.width()) + "x" +
+                               std::to_string(destination.height()));
+          });
   if (destination.empty()) return;
   impl_->upload(source, destination);
 }
@@ -143,9 +147,11 @@ void Executor::download(const Image& source, const HostView& destination) const 
   validate_view(as_const(destination), "Executor::download", "destination");
   detail::require_image(*impl_, source, destination.format, "Executor::download", "source");
   require(source.width() == destination.width && source.height() == destination.height, "Executor::download",
-          "destination",
-          "is " + std::to_string(destination.width) + "x" + std::to_string(destination.height) + " but the source is " +
-              std::to_string(source.width()) + "x" + std::to_string(source.height()));
+          "destination", [&] {
+            return std::string("is " + std::to_string(destination.width) + "x" + std::to_string(destination.height) +
+                               " but the source is " + std::to_string(source.width()) + "x" +
+                               std::to_string(source.height()));
+          });
   if (source.empty()) {
     impl_->finish();
     return;

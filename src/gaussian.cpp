@@ -19,11 +19,14 @@ using detail::require;
 
 std::vector<float> gaussian_weights(double sigma) {
   const char* fn = "gaussian_weights";
-  require(std::isfinite(sigma) && sigma >= 0.0, fn, "sigma", "must be finite and >= 0, got " + std::to_string(sigma));
+  require(std::isfinite(sigma) && sigma >= 0.0, fn, "sigma",
+          [&] { return std::string("must be finite and >= 0, got " + std::to_string(sigma)); });
   if (sigma == 0.0) return {1.0f};
   const double radius_d = std::ceil(3.0 * sigma);
-  require(radius_d <= max_gaussian_radius, fn, "sigma",
-          "gives radius " + std::to_string(radius_d) + ", more than " + std::to_string(max_gaussian_radius));
+  require(radius_d <= max_gaussian_radius, fn, "sigma", [&] {
+    return std::string("gives radius " + std::to_string(radius_d) + ", more than " +
+                       std::to_string(max_gaussian_radius));
+  });
   const int radius = static_cast<int>(radius_d);
   std::vector<double> w(static_cast<std::size_t>(2 * radius + 1));
   double sum = 0.0;
@@ -48,7 +51,7 @@ void GaussianPlan::run(const Executor& executor, const Image& in, const Image& o
   auto& backend = executor.impl();
   detail::require_image_on(backend, in, fn, "in");
   require(in.format() == PixelFormat::u8 || in.format() == PixelFormat::f32, fn, "in",
-          std::string("must be u8 or f32, got ") + to_string(in.format()));
+          [&] { return std::string(std::string("must be u8 or f32, got ") + to_string(in.format())); });
   detail::require_image(backend, out, PixelFormat::f32, fn, "out");
   detail::require_same_size(in, out, fn, "in", "out");
   // Overlap is fine when out is in itself: the rows pass reads `in` completely before the columns

@@ -25,21 +25,23 @@ using detail::require;
 
 void validate_grid(const GroundGrid& g, const char* fn) {
   require(std::isfinite(g.cell) && g.cell > 0.0f, fn, "grid.cell",
-          "must be finite and > 0, got " + std::to_string(g.cell));
+          [&] { return std::string("must be finite and > 0, got " + std::to_string(g.cell)); });
   require(std::isfinite(g.x_max), fn, "grid.x_max", "must be finite");
   require(std::isfinite(g.y_max), fn, "grid.y_max", "must be finite");
-  require(g.rows > 0, fn, "grid.rows", "must be > 0, got " + std::to_string(g.rows));
-  require(g.cols > 0, fn, "grid.cols", "must be > 0, got " + std::to_string(g.cols));
+  require(g.rows > 0, fn, "grid.rows", [&] { return std::string("must be > 0, got " + std::to_string(g.rows)); });
+  require(g.cols > 0, fn, "grid.cols", [&] { return std::string("must be > 0, got " + std::to_string(g.cols)); });
   const int bands = g.bands();
-  require(
-      bands >= 1 && bands <= max_height_bands, fn, "grid.band_edges",
-      "must hold 2 to " + std::to_string(max_height_bands + 1) + " edges, got " + std::to_string(g.band_edges.size()));
+  require(bands >= 1 && bands <= max_height_bands, fn, "grid.band_edges", [&] {
+    return std::string("must hold 2 to " + std::to_string(max_height_bands + 1) + " edges, got " +
+                       std::to_string(g.band_edges.size()));
+  });
   for (std::size_t k = 0; k < g.band_edges.size(); ++k) {
     require(std::isfinite(g.band_edges[k]), fn, "grid.band_edges", "must be finite");
     if (k > 0)
-      require(g.band_edges[k] > g.band_edges[k - 1], fn, "grid.band_edges",
-              "must be strictly increasing, got " + std::to_string(g.band_edges[k - 1]) + " then " +
-                  std::to_string(g.band_edges[k]));
+      require(g.band_edges[k] > g.band_edges[k - 1], fn, "grid.band_edges", [&] {
+        return std::string("must be strictly increasing, got " + std::to_string(g.band_edges[k - 1]) + " then " +
+                           std::to_string(g.band_edges[k]));
+      });
   }
   require(static_cast<long long>(g.rows) * g.cols * bands <= std::numeric_limits<int>::max(), fn, "grid",
           "has more than 2^31 bins");
@@ -59,15 +61,17 @@ void HeightHistogramPlan::run(const Executor& executor, const Image& cloud, cons
   detail::require_rigid_pose(robot_from_camera, fn, "robot_from_camera");
   const GroundGrid& g = grid_;
   const int band_count = g.bands();
-  require(
-      static_cast<int>(bands.size()) == band_count, fn, "bands",
-      "holds " + std::to_string(bands.size()) + " images but the grid has " + std::to_string(band_count) + " bands");
+  require(static_cast<int>(bands.size()) == band_count, fn, "bands", [&] {
+    return std::string("holds " + std::to_string(bands.size()) + " images but the grid has " +
+                       std::to_string(band_count) + " bands");
+  });
   for (std::size_t k = 0; k < bands.size(); ++k) {
     detail::require_image(backend, bands[k], PixelFormat::u32, fn, "bands");
-    require(bands[k].width() == g.cols && bands[k].height() == g.rows, fn, "bands",
-            "[" + std::to_string(k) + "] is " + std::to_string(bands[k].width()) + "x" +
-                std::to_string(bands[k].height()) + " but the grid is " + std::to_string(g.cols) + " cols x " +
-                std::to_string(g.rows) + " rows");
+    require(bands[k].width() == g.cols && bands[k].height() == g.rows, fn, "bands", [&] {
+      return std::string("[" + std::to_string(k) + "] is " + std::to_string(bands[k].width()) + "x" +
+                         std::to_string(bands[k].height()) + " but the grid is " + std::to_string(g.cols) + " cols x " +
+                         std::to_string(g.rows) + " rows");
+    });
     require(!detail::images_overlap(bands[k], cloud), fn, "bands", "overlap the cloud");
     for (std::size_t j = 0; j < k; ++j)
       require(!detail::images_overlap(bands[k], bands[j]), fn, "bands", "overlap each other");

@@ -42,10 +42,11 @@ Image Image::roi(int x, int y, int width, int height) const {
   require(x >= 0 && y >= 0 && width >= 0 && height >= 0, "Image::roi", "rectangle",
           "must have non-negative position and size");
   require(static_cast<long long>(x) + width <= width_ && static_cast<long long>(y) + height <= height_, "Image::roi",
-          "rectangle",
-          "(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(width) + "x" +
-              std::to_string(height) + ") does not fit in the " + std::to_string(width_) + "x" +
-              std::to_string(height_) + " image");
+          "rectangle", [&] {
+            return std::string("(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(width) + "x" +
+                               std::to_string(height) + ") does not fit in the " + std::to_string(width_) + "x" +
+                               std::to_string(height_) + " image");
+          });
   return Image(storage_,
                offset_ + static_cast<std::size_t>(y) * stride_ + static_cast<std::size_t>(x) * bytes_per_pixel(format_),
                width, height, stride_, format_);
@@ -53,18 +54,21 @@ Image Image::roi(int x, int y, int width, int height) const {
 
 void validate_view(const ConstHostView& view, const char* function, const char* argument) {
   using detail::require;
-  require(view.width >= 0 && view.height >= 0, function, argument,
-          "has a negative size " + std::to_string(view.width) + "x" + std::to_string(view.height));
+  require(view.width >= 0 && view.height >= 0, function, argument, [&] {
+    return std::string("has a negative size " + std::to_string(view.width) + "x" + std::to_string(view.height));
+  });
   if (view.width == 0 || view.height == 0) return;
   require(view.data != nullptr, function, argument, "has null data");
-  require(view.stride >= view.row_bytes(), function, argument,
-          "has a row stride of " + std::to_string(view.stride) + " bytes, smaller than a row of " +
-              std::to_string(view.row_bytes()) + " bytes");
+  require(view.stride >= view.row_bytes(), function, argument, [&] {
+    return std::string("has a row stride of " + std::to_string(view.stride) + " bytes, smaller than a row of " +
+                       std::to_string(view.row_bytes()) + " bytes");
+  });
   const std::size_t alignment = element_alignment(view.format);
   require(reinterpret_cast<std::uintptr_t>(view.data) % alignment == 0 && view.stride % alignment == 0, function,
-          argument,
-          std::string("is not aligned to the ") + std::to_string(alignment) + " bytes a " + to_string(view.format) +
-              " pixel needs");
+          argument, [&] {
+            return std::string(std::string("is not aligned to the ") + std::to_string(alignment) + " bytes a " +
+                               to_string(view.format) + " pixel needs");
+          });
 }
 
 namespace detail {
@@ -78,14 +82,16 @@ void require_image_on(const BackendImpl& backend, const Image& image, const char
 void require_image(const BackendImpl& backend, const Image& image, PixelFormat format, const char* function,
                    const char* argument) {
   require_image_on(backend, image, function, argument);
-  require(image.format() == format, function, argument,
-          std::string("must be ") + to_string(format) + ", got " + to_string(image.format()));
+  require(image.format() == format, function, argument, [&] {
+    return std::string(std::string("must be ") + to_string(format) + ", got " + to_string(image.format()));
+  });
 }
 
 void require_same_size(const Image& a, const Image& b, const char* function, const char* a_name, const char* b_name) {
-  require(a.width() == b.width() && a.height() == b.height(), function, b_name,
-          "is " + std::to_string(b.width()) + "x" + std::to_string(b.height()) + " but " + a_name + " is " +
-              std::to_string(a.width()) + "x" + std::to_string(a.height()));
+  require(a.width() == b.width() && a.height() == b.height(), function, b_name, [&] {
+    return std::string("is " + std::to_string(b.width()) + "x" + std::to_string(b.height()) + " but " + a_name +
+                       " is " + std::to_string(a.width()) + "x" + std::to_string(a.height()));
+  });
 }
 
 }  // namespace detail

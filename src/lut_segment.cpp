@@ -35,10 +35,11 @@ void segment(const Executor& executor, const Image& colour, const DeviceLut& lut
   detail::require_image_on(backend, lut.table(), fn, "lut");
   const PixelFormat f = colour.format();
   require(f == PixelFormat::bgr8 || f == PixelFormat::rgb8 || f == PixelFormat::bgrx8, fn, "colour",
-          std::string("must be bgr8, rgb8 or bgrx8, got ") + to_string(f));
-  require(format_matches_order(f, lut.order()), fn, "colour",
-          std::string("is ") + to_string(f) + " but the table was built for " +
-              (lut.order() == ChannelOrder::bgr ? "BGR" : "RGB") + " order");
+          [&] { return std::string(std::string("must be bgr8, rgb8 or bgrx8, got ") + to_string(f)); });
+  require(format_matches_order(f, lut.order()), fn, "colour", [&] {
+    return std::string(std::string("is ") + to_string(f) + " but the table was built for " +
+                       (lut.order() == ChannelOrder::bgr ? "BGR" : "RGB") + " order");
+  });
   detail::require_same_size(colour, out, fn, "colour", "mask");
   if (colour.empty()) return;
 
@@ -84,8 +85,10 @@ void lut_segment(const Executor& executor, const Image& colour, const DeviceLut&
 
 void lut_segment_class(const Executor& executor, const Image& colour, const DeviceLut& lut, int class_index,
                        const Image& mask) {
-  require(class_index >= 0 && class_index < lut.class_count(), "lut_segment_class", "class_index",
-          "is " + std::to_string(class_index) + " but the table has " + std::to_string(lut.class_count()) + " classes");
+  require(class_index >= 0 && class_index < lut.class_count(), "lut_segment_class", "class_index", [&] {
+    return std::string("is " + std::to_string(class_index) + " but the table has " + std::to_string(lut.class_count()) +
+                       " classes");
+  });
   segment(executor, colour, lut, static_cast<std::uint8_t>(1u << class_index), mask, "lut_segment_class");
 }
 

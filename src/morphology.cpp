@@ -22,7 +22,8 @@ const char* to_string(MorphOp op) {
 namespace {
 
 void check_threshold(int threshold, const char* fn) {
-  require(threshold >= 1 && threshold <= 8, fn, "threshold", "must be in 1..8, got " + std::to_string(threshold));
+  require(threshold >= 1 && threshold <= 8, fn, "threshold",
+          [&] { return std::string("must be in 1..8, got " + std::to_string(threshold)); });
 }
 
 void check_op(MorphOp op, const char* fn) {

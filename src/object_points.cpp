@@ -23,14 +23,17 @@ void object_points(const Executor& executor, const std::vector<Image>& bands, co
   const char* fn = "object_points";
   auto& backend = executor.impl();
   validate_grid(grid, fn);
-  require(grid.bands() == 3, fn, "grid.band_edges",
-          "must give 3 bands (low, mid, high) for the classes, got " + std::to_string(grid.bands()));
-  require(bands.size() == 3, fn, "bands", "must hold 3 planes (low, mid, high), got " + std::to_string(bands.size()));
+  require(grid.bands() == 3, fn, "grid.band_edges", [&] {
+    return std::string("must give 3 bands (low, mid, high) for the classes, got " + std::to_string(grid.bands()));
+  });
+  require(bands.size() == 3, fn, "bands",
+          [&] { return std::string("must hold 3 planes (low, mid, high), got " + std::to_string(bands.size())); });
   for (const auto& b : bands) {
     detail::require_image(backend, b, PixelFormat::u32, fn, "bands");
-    require(b.width() == grid.cols && b.height() == grid.rows, fn, "bands",
-            "are " + std::to_string(b.width()) + "x" + std::to_string(b.height()) + " but the grid is " +
-                std::to_string(grid.cols) + " cols x " + std::to_string(grid.rows) + " rows");
+    require(b.width() == grid.cols && b.height() == grid.rows, fn, "bands", [&] {
+      return std::string("are " + std::to_string(b.width()) + "x" + std::to_string(b.height()) + " but the grid is " +
+                         std::to_string(grid.cols) + " cols x " + std::to_string(grid.rows) + " rows");
+    });
   }
   detail::require_image(backend, class_map, PixelFormat::u8, fn, "class_map");
   detail::require_image(backend, object_map, PixelFormat::u8, fn, "object_map");
@@ -45,7 +48,7 @@ void object_points(const Executor& executor, const std::vector<Image>& bands, co
   require(std::isfinite(camera_y), fn, "camera_y", "must be finite");
   for (float t : options.thresholds)
     require(std::isfinite(t) && t >= 0.0f, fn, "options.thresholds",
-            "must be finite and >= 0, got " + std::to_string(t));
+            [&] { return std::string("must be finite and >= 0, got " + std::to_string(t)); });
   require((options.object_classes & 0xE0u) == 0, fn, "options.object_classes", "has bits above code 4 set");
 
   const cpu::ObjectPointParams p{grid.cell,

@@ -15,8 +15,9 @@ inline void require_rigid_pose(const Eigen::Isometry3f& pose, const char* fn, co
   require(pose.matrix().allFinite(), fn, argument, "has non-finite entries");
   const Eigen::Matrix3f r = pose.linear();
   const float error = (r.transpose() * r - Eigen::Matrix3f::Identity()).cwiseAbs().maxCoeff();
-  require(error < 1e-3f, fn, argument,
-          "is not a rotation plus translation (R^T R differs from I by " + std::to_string(error) + ")");
+  require(error < 1e-3f, fn, argument, [&] {
+    return std::string("is not a rotation plus translation (R^T R differs from I by " + std::to_string(error) + ")");
+  });
   require(r.determinant() > 0.0f, fn, argument, "is a reflection (det R < 0)");
 }
 
