@@ -350,8 +350,20 @@ TEST_P(Robustness, OverlappingImagesAreRefused) {
   EXPECT_TRUE(fails_naming([&] { gauss.run(ex(), f.roi(0, 0, 8, 8), f.roi(1, 0, 8, 8)); },
                            {"GaussianPlan::run: out partly overlaps in"}));
   EXPECT_NO_THROW(gauss.run(ex(), f, f));  // exactly in place is allowed
-  const Image bytes = ex().allocate(64, 16, PixelFormat::u8);
-  (void)bytes;
+  const Image counts = ex().allocate(20, 20, PixelFormat::u32);
+  parvis::GroundGrid grid;
+  grid.rows = grid.cols = 20;
+  const std::vector<Image> bands{counts, ex().allocate(20, 20, PixelFormat::u32),
+                                 ex().allocate(20, 20, PixelFormat::u32)};
+  const Image cloud_over_band(counts.storage(), 0, 1, 1, 12, PixelFormat::xyz_f32);
+  parvis::HeightHistogramPlan plan(grid);
+  EXPECT_TRUE(
+      fails_naming([&] { plan.run(ex(), cloud_over_band, parvis::robot_from_camera(0, 0, 500, 0, 0.3f, 0), bands); },
+                   {"HeightHistogramPlan::run: bands overlap the cloud"}));
+  const Image binary = ex().allocate(16, 16, PixelFormat::u8);
+  const Image f_over_binary(binary.storage(), 0, 4, 4, 16, PixelFormat::f32);
+  EXPECT_TRUE(fails_naming([&] { parvis::threshold(ex(), f_over_binary, binary.roi(0, 0, 4, 4), 0.5f); },
+                           {"threshold: out overlaps in"}));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -496,9 +508,9 @@ TEST(RobustnessGrid, UnusableGridsAreRefused) {
        }),
        "grid has more than 2^31 bins"},
   };
-  for (const auto& [grid, text] : cases) {
-    EXPECT_TRUE(fails_naming([&] { parvis::HeightHistogramPlan plan(grid); }, {"HeightHistogramPlan: ", text}));
-    EXPECT_TRUE(fails_naming([&] { parvis::validate_grid(grid, "caller"); }, {"caller: ", text}));
+  for (const auto& c : cases) {
+    EXPECT_TRUE(fails_naming([&] { parvis::HeightHistogramPlan plan(c.first); }, {"HeightHistogramPlan: ", c.second}));
+    EXPECT_TRUE(fails_naming([&] { parvis::validate_grid(c.first, "caller"); }, {"caller: ", c.second}));
   }
 }
 
@@ -566,8 +578,8 @@ TEST(RobustnessCamera, ZeroOrNonFiniteSimCameraIsRefused) {
       {rig_with([](auto& r) { r.R[4] = nan; }), "rig.R / rig.t must be finite"},
       {rig_with([](auto& r) { r.t[0] = inf; }), "rig.R / rig.t must be finite"},
   };
-  for (const auto& [rig, text] : cases)
-    EXPECT_TRUE(fails_naming([&] { parvis::sim::Renderer renderer(rig); }, {"sim::Renderer: ", text}));
+  for (const auto& c : cases)
+    EXPECT_TRUE(fails_naming([&] { parvis::sim::Renderer renderer(c.first); }, {"sim::Renderer: ", c.second}));
 }
 
 TEST(RobustnessExecutor, BadExecutorSpecsAreRefused) {
