@@ -26,7 +26,8 @@ class BackendImpl {
   virtual void fill(const Image& image, std::uint8_t value) = 0;
   virtual void finish() = 0;
   virtual void set_profiling(bool enabled) = 0;
-  virtual std::vector<StageTiming> take_timings() = 0;
+  // Waits, then moves the recorded timings into `out` (reusing its storage), clearing the record.
+  virtual void take_timings(std::vector<StageTiming>& out) = 0;
   virtual void warm_up() = 0;
 
   // Why this backend was chosen when "auto" fell back; empty otherwise.

@@ -43,7 +43,7 @@ BallDetector::BallDetector(const Executor& executor, int width, int height, floa
 }
 
 const std::vector<BallDetection>& BallDetector::detect(const Image& class_mask, const Image& cloud,
-                                                const Eigen::Isometry3f& robot_from_camera) {
+                                                       const Eigen::Isometry3f& robot_from_camera) {
   select_classes(executor_, class_mask, config_.class_bits, selected_);
   const Image* mask = &selected_;
   if (!config_.morphology.empty()) {
@@ -85,8 +85,10 @@ const std::vector<BallDetection>& BallDetector::detect(const Image& class_mask, 
     ball.score = ratio <= 1.0f ? ratio : 1.0f / ratio;
     balls.push_back(ball);
   }
-  std::stable_sort(balls.begin(), balls.end(),
-                   [](const BallDetection& a, const BallDetection& b) { return a.score > b.score; });
+  // Best first; ties in label order. std::sort needs no buffer (stable_sort would allocate one).
+  std::sort(balls.begin(), balls.end(), [](const BallDetection& a, const BallDetection& b) {
+    return a.score != b.score ? a.score > b.score : a.label < b.label;
+  });
   if (balls.size() > static_cast<std::size_t>(config_.max_balls))
     balls.resize(static_cast<std::size_t>(config_.max_balls));
   return balls;

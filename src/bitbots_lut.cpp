@@ -23,9 +23,11 @@ Lut lut_from_bitbots(const std::vector<BitBotsTable>& tables, ChannelOrder order
   for (const auto& t : tables) {
     validate_view(t.planes, "lut_from_bitbots", "tables[].planes");
     require(t.planes.format == PixelFormat::u8 && t.planes.width == 768 && t.planes.height == 256, "lut_from_bitbots",
-            "tables[].planes",
-            "must be a u8 768x256 image (three 256x256 planes), got " + std::string(to_string(t.planes.format)) + " " +
-                std::to_string(t.planes.width) + "x" + std::to_string(t.planes.height));
+            "tables[].planes", [&] {
+              return std::string("must be a u8 768x256 image (three 256x256 planes), got " +
+                                 std::string(to_string(t.planes.format)) + " " + std::to_string(t.planes.width) + "x" +
+                                 std::to_string(t.planes.height));
+            });
   }
   Lut lut(order, bits);
   for (const auto& t : tables) {

@@ -35,12 +35,15 @@ constexpr int max_side = 65535;
 
 void PinholeCamera::validate(const char* function, const char* argument) const {
   const std::string a(argument);
-  require(width > 0 && height > 0 && width <= max_side && height <= max_side, function, argument,
-          "size must be 1.." + std::to_string(max_side) + " on each side, got " + std::to_string(width) + "x" +
-              std::to_string(height));
+  require(width > 0 && height > 0 && width <= max_side && height <= max_side, function, argument, [&] {
+    return std::string("size must be 1.." + std::to_string(max_side) + " on each side, got " + std::to_string(width) +
+                       "x" + std::to_string(height));
+  });
   require(static_cast<long long>(width) * height <= 0x7fffffffLL, function, argument, "has too many pixels");
-  require(finite_nonzero(fx), function, argument, "fx must be finite and non-zero, got " + std::to_string(fx));
-  require(finite_nonzero(fy), function, argument, "fy must be finite and non-zero, got " + std::to_string(fy));
+  require(finite_nonzero(fx), function, argument,
+          [&] { return std::string("fx must be finite and non-zero, got " + std::to_string(fx)); });
+  require(finite_nonzero(fy), function, argument,
+          [&] { return std::string("fy must be finite and non-zero, got " + std::to_string(fy)); });
   const float rest[] = {cx, cy, k1, k2, k3, p1, p2};
   const char* names[] = {"cx", "cy", "k1", "k2", "k3", "p1", "p2"};
   for (int i = 0; i < 7; ++i) require_finite(rest[i], function, a + "." + names[i]);
@@ -48,8 +51,9 @@ void PinholeCamera::validate(const char* function, const char* argument) const {
 
 void KinectV2Params::validate(const char* function) const {
   depth.validate(function, "kinect depth camera");
-  require(depth.width == depth_width && depth.height == depth_height, function, "kinect depth camera",
-          "must be 512x424, got " + std::to_string(depth.width) + "x" + std::to_string(depth.height));
+  require(depth.width == depth_width && depth.height == depth_height, function, "kinect depth camera", [&] {
+    return std::string("must be 512x424, got " + std::to_string(depth.width) + "x" + std::to_string(depth.height));
+  });
   require(finite_nonzero(colour.fx), function, "kinect colour camera", "fx must be finite and non-zero");
   require(finite_nonzero(colour.shift_d), function, "kinect colour camera", "shift_d must be finite and non-zero");
   require_finite(colour.cx, function, "kinect colour camera cx");

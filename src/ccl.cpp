@@ -51,10 +51,13 @@ int stripe_count(int threads, int width) {
 
 ConnectedComponents::ConnectedComponents(const Executor& executor, int width, int height, CclOptions options) {
   const char* fn = "ConnectedComponents";
-  require(width >= 0 && height >= 0, fn, "size",
-          "must be non-negative, got " + std::to_string(width) + "x" + std::to_string(height));
-  require(static_cast<long long>(width) * height < 2147483647LL, fn, "size",
-          "must have width * height < 2^31 - 1, got " + std::to_string(width) + "x" + std::to_string(height));
+  require(width >= 0 && height >= 0, fn, "size", [&] {
+    return std::string("must be non-negative, got " + std::to_string(width) + "x" + std::to_string(height));
+  });
+  require(static_cast<long long>(width) * height < 2147483647LL, fn, "size", [&] {
+    return std::string("must have width * height < 2^31 - 1, got " + std::to_string(width) + "x" +
+                       std::to_string(height));
+  });
   require(options.connectivity == Connectivity::four || options.connectivity == Connectivity::eight, fn,
           "options.connectivity", "must be four or eight");
   require(options.numbering == LabelNumbering::canonical || options.numbering == LabelNumbering::compact, fn,
@@ -89,9 +92,10 @@ void validate(const detail::CclPlan& plan, const Image& mask, const Image& label
   auto& backend = plan.executor.impl();
   detail::require_image(backend, mask, PixelFormat::u8, fn, "mask");
   detail::require_image(backend, labels, PixelFormat::s32, fn, "labels");
-  require(mask.width() == plan.width && mask.height() == plan.height, fn, "mask",
-          "is " + std::to_string(mask.width()) + "x" + std::to_string(mask.height()) + " but the plan is for " +
-              std::to_string(plan.width) + "x" + std::to_string(plan.height));
+  require(mask.width() == plan.width && mask.height() == plan.height, fn, "mask", [&] {
+    return std::string("is " + std::to_string(mask.width()) + "x" + std::to_string(mask.height()) +
+                       " but the plan is for " + std::to_string(plan.width) + "x" + std::to_string(plan.height));
+  });
   detail::require_same_size(mask, labels, fn, "mask", "labels");
 }
 

@@ -178,7 +178,12 @@ void Executor::set_profiling(bool enabled) const {
   impl_->set_profiling(enabled);
 }
 std::vector<StageTiming> Executor::take_timings() const {
-  return impl_->take_timings();
+  std::vector<StageTiming> out;
+  impl_->take_timings(out);
+  return out;
+}
+void Executor::take_timings(std::vector<StageTiming>& out) const {
+  impl_->take_timings(out);
 }
 void Executor::warm_up() const {
   impl_->warm_up();

@@ -4,6 +4,7 @@
 #include "parvis/height_histogram.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -103,12 +104,17 @@ void HeightHistogramPlan::run(const Executor& executor, const Image& cloud, cons
       cpu_bins_ = std::make_shared<std::vector<std::uint32_t>>(bins_per_chunk * static_cast<std::size_t>(chunks));
       owner_ = &backend;
     }
-    std::vector<HostView> planes;
-    for (const auto& b : bands) planes.push_back(detail::cpu_view(b));
+    // Fixed arrays, not vectors: the queued task copies them, and a warm frame allocates nothing.
+    std::array<HostView, max_height_bands> planes{};
+    std::array<Image, max_height_bands> keep{};
+    for (std::size_t k = 0; k < bands.size(); ++k) {
+      planes[k] = detail::cpu_view(bands[k]);
+      keep[k] = bands[k];
+    }
     const ConstHostView points = as_const(detail::cpu_view(cloud));
     // Images and the scratch are captured by value so that they outlive the asynchronous task.
     cpu.submit(
-        "height_hist", [&cpu, points, planes, binning, chunks, bins_per_chunk, scratch = cpu_bins_, cloud, bands] {
+        "height_hist", [&cpu, points, planes, binning, chunks, bins_per_chunk, scratch = cpu_bins_, cloud, keep] {
           std::uint32_t* all = scratch->data();
           // Each chunk counts into its own bins: no atomics, no sharing of cache lines between threads.
           cpu.parallel_chunks(

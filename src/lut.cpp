@@ -45,9 +45,10 @@ void require_hsv_box(const HsvBox& b) {
 
 Lut::Lut(ChannelOrder order, LutBits bits) : order_(order), bits_(bits) {
   require(order == ChannelOrder::bgr || order == ChannelOrder::rgb, "Lut", "order", "must be bgr or rgb");
-  require(valid_bits(bits.c0) && valid_bits(bits.c1) && valid_bits(bits.c2), "Lut", "bits",
-          "must be 1..8 per channel, got " + std::to_string(bits.c0) + "/" + std::to_string(bits.c1) + "/" +
-              std::to_string(bits.c2));
+  require(valid_bits(bits.c0) && valid_bits(bits.c1) && valid_bits(bits.c2), "Lut", "bits", [&] {
+    return std::string("must be 1..8 per channel, got " + std::to_string(bits.c0) + "/" + std::to_string(bits.c1) +
+                       "/" + std::to_string(bits.c2));
+  });
   table_.assign(std::size_t{1} << (bits.c0 + bits.c1 + bits.c2), 0);
 }
 
@@ -62,7 +63,7 @@ int Lut::add_class(const std::string& name) {
   for (std::size_t i = 0; i < class_names_.size(); ++i)
     if (class_names_[i] == name) return static_cast<int>(i);
   require(class_names_.size() < max_classes, "Lut::add_class", "name",
-          "'" + name + "' would be a 9th class; a table holds at most 8");
+          [&] { return std::string("'" + name + "' would be a 9th class; a table holds at most 8"); });
   class_names_.push_back(name);
   return static_cast<int>(class_names_.size() - 1);
 }
@@ -140,18 +141,20 @@ void Lut::add_samples(const ConstHostView& image, const std::vector<SampleClass>
                       const ConstHostView& background, const SampleOptions& options) {
   const char* fn = "Lut::add_samples";
   validate_view(image, fn, "image");
-  require(format_matches_order(image.format, order_), fn, "image",
-          std::string("is ") + to_string(image.format) + ", which does not match the table's " +
-              (order_ == ChannelOrder::bgr ? "BGR" : "RGB") + " channel order");
+  require(format_matches_order(image.format, order_), fn, "image", [&] {
+    return std::string(std::string("is ") + to_string(image.format) + ", which does not match the table's " +
+                       (order_ == ChannelOrder::bgr ? "BGR" : "RGB") + " channel order");
+  });
   require(!classes.empty(), fn, "classes", "is empty");
   require(options.min_samples >= 1, fn, "options.min_samples", "must be >= 1");
   require(options.purity >= 0.0 && options.purity <= 1.0, fn, "options.purity", "must be in [0, 1]");
   auto check_mask = [&](const ConstHostView& mask, const char* what) {
     validate_view(mask, fn, what);
     require(mask.format == PixelFormat::u8, fn, what, "must be a u8 mask");
-    require(mask.width == image.width && mask.height == image.height, fn, what,
-            "is " + std::to_string(mask.width) + "x" + std::to_string(mask.height) + " but the image is " +
-                std::to_string(image.width) + "x" + std::to_string(image.height));
+    require(mask.width == image.width && mask.height == image.height, fn, what, [&] {
+      return std::string("is " + std::to_string(mask.width) + "x" + std::to_string(mask.height) + " but the image is " +
+                         std::to_string(image.width) + "x" + std::to_string(image.height));
+    });
   };
   for (const auto& c : classes) check_mask(c.mask, "classes[].mask");
   const bool has_background = background.data != nullptr;

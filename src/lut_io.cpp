@@ -35,7 +35,8 @@ class Reader {
  public:
   Reader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
   const std::uint8_t* take(std::size_t n, const char* field) {
-    require(size_ - at_ >= n, "Lut::load", "file", std::string("is truncated in the ") + field);
+    require(size_ - at_ >= n, "Lut::load", "file",
+            [&] { return std::string(std::string("is truncated in the ") + field); });
     const std::uint8_t* p = data_ + at_;
     at_ += n;
     return p;
@@ -81,8 +82,9 @@ Lut Lut::deserialize(const std::uint8_t* bytes, std::size_t size) {
   require(std::memcmp(in.take(8, "magic"), magic, 8) == 0, "Lut::load", "file",
           "is not a parvis LUT (bad magic; expected \"PARVISLT\")");
   const std::uint32_t version = in.u32("version");
-  require(version == format_version, "Lut::load", "file",
-          "has format version " + std::to_string(version) + "; this parvis reads version 1");
+  require(version == format_version, "Lut::load", "file", [&] {
+    return std::string("has format version " + std::to_string(version) + "; this parvis reads version 1");
+  });
   // Structure first (so truncation gets a precise message), then the checksum over every byte;
   // nothing is copied into the table before both pass.
   require(size >= 24, "Lut::load", "file", "is truncated");
@@ -93,10 +95,12 @@ Lut Lut::deserialize(const std::uint8_t* bytes, std::size_t size) {
   const int b0 = in.u8("bits"), b1 = in.u8("bits"), b2 = in.u8("bits");
   const std::uint8_t classes = in.u8("class count");
   const std::uint8_t* reserved = in.take(3, "header");
-  require(order <= 1, "Lut::load", "file", "has an unknown channel order " + std::to_string(order));
+  require(order <= 1, "Lut::load", "file",
+          [&] { return std::string("has an unknown channel order " + std::to_string(order)); });
   require(b0 >= 1 && b0 <= 8 && b1 >= 1 && b1 <= 8 && b2 >= 1 && b2 <= 8, "Lut::load", "file",
           "has channel bits outside 1..8");
-  require(classes <= max_classes, "Lut::load", "file", "declares " + std::to_string(classes) + " classes (at most 8)");
+  require(classes <= max_classes, "Lut::load", "file",
+          [&] { return std::string("declares " + std::to_string(classes) + " classes (at most 8)"); });
   // Reserved bytes must be zero, so a later version can give them a meaning and saving a loaded
   // table gives back the same file.
   require(reserved[0] == 0 && reserved[1] == 0 && reserved[2] == 0, "Lut::load", "file",
@@ -109,12 +113,14 @@ Lut Lut::deserialize(const std::uint8_t* bytes, std::size_t size) {
     lut.class_names_.emplace_back(name, length);
   }
   const std::uint32_t table_size = in.u32("table size");
-  require(table_size == lut.table_.size(), "Lut::load", "file",
-          "declares a table of " + std::to_string(table_size) + " bytes; its bits need " +
-              std::to_string(lut.table_.size()));
-  require(in.left() == static_cast<std::size_t>(table_size) + 4, "Lut::load", "file",
-          in.left() < static_cast<std::size_t>(table_size) + 4 ? "is truncated in the table"
-                                                               : "has trailing bytes after the checksum");
+  require(table_size == lut.table_.size(), "Lut::load", "file", [&] {
+    return std::string("declares a table of " + std::to_string(table_size) + " bytes; its bits need " +
+                       std::to_string(lut.table_.size()));
+  });
+  require(in.left() == static_cast<std::size_t>(table_size) + 4, "Lut::load", "file", [&] {
+    return std::string(in.left() < static_cast<std::size_t>(table_size) + 4 ? "is truncated in the table"
+                                                                            : "has trailing bytes after the checksum");
+  });
   const std::uint8_t* table = in.take(table_size, "table");
   require(detail::crc32(bytes, size - 4) == stored_crc, "Lut::load", "file", "fails its CRC-32 check (corrupt)");
   const unsigned allowed = (1u << classes) - 1;
@@ -127,14 +133,16 @@ Lut Lut::deserialize(const std::uint8_t* bytes, std::size_t size) {
 void Lut::save(const std::string& path) const {
   const auto bytes = serialize();
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  require(static_cast<bool>(file), "Lut::save", "path", "'" + path + "' cannot be opened for writing");
+  require(static_cast<bool>(file), "Lut::save", "path",
+          [&] { return std::string("'" + path + "' cannot be opened for writing"); });
   file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  require(static_cast<bool>(file), "Lut::save", "path", "'" + path + "' could not be written completely");
+  require(static_cast<bool>(file), "Lut::save", "path",
+          [&] { return std::string("'" + path + "' could not be written completely"); });
 }
 
 Lut Lut::load(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
-  require(static_cast<bool>(file), "Lut::load", "path", "'" + path + "' cannot be opened");
+  require(static_cast<bool>(file), "Lut::load", "path", [&] { return std::string("'" + path + "' cannot be opened"); });
   std::vector<std::uint8_t> bytes;
   try {
     bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());

@@ -67,7 +67,8 @@ void object_points(const Executor& executor, const std::vector<Image>& bands, co
     const HostView classes = detail::cpu_view(class_map);
     const HostView objects = detail::cpu_view(object_map);
     // Images are captured by value so their memory outlives the asynchronous task.
-    cpu.submit("object_points", [&cpu, low, mid, high, classes, objects, p, bands, class_map, object_map] {
+    cpu.submit("object_points", [&cpu, low, mid, high, classes, objects, p, keep_low = bands[0], keep_mid = bands[1],
+                                 keep_high = bands[2], class_map, object_map] {
       cpu.parallel_rows(low.height,
                         [&](int r0, int r1) { cpu::object_points_rows(low, mid, high, p, classes, objects, r0, r1); });
     });

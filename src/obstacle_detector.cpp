@@ -49,7 +49,7 @@ ObstacleDetector::ObstacleDetector(const Executor& executor, ObstacleDetectorCon
 }
 
 const std::vector<ObstacleDetection>& ObstacleDetector::detect(const Image& cloud,
-                                                        const Eigen::Isometry3f& robot_from_camera) {
+                                                               const Eigen::Isometry3f& robot_from_camera) {
   const GroundGrid& g = config_.grid;
   const Eigen::Vector3f camera = robot_from_camera.translation();
   histogram_.run(executor_, cloud, robot_from_camera, bands_);

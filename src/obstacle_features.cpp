@@ -1,6 +1,7 @@
 // Launcher of the obstacle cell features (parvis/obstacle_features.hpp).
 #include "parvis/obstacle_features.hpp"
 
+#include <array>
 #include <string>
 
 #include "backend_impl.hpp"
@@ -36,13 +37,20 @@ void obstacle_features(const Executor& executor, const std::vector<Image>& bands
 
   if (executor.backend() == Backend::cpu) {
     auto& cpu = detail::cpu_backend(executor);
-    std::vector<ConstHostView> band_views;
-    for (const auto& band : bands) band_views.push_back(as_const(detail::cpu_view(band)));
+    // Fixed arrays, not vectors: the queued task copies them, and a warm frame allocates nothing.
+    std::array<ConstHostView, 8> band_views{};
+    std::array<Image, 8> keep{};
+    for (std::size_t k = 0; k < bands.size(); ++k) {
+      band_views[k] = as_const(detail::cpu_view(bands[k]));
+      keep[k] = bands[k];
+    }
+    const std::size_t band_count = bands.size();
     const ConstHostView classes = as_const(detail::cpu_view(class_map));
     const HostView w = detail::cpu_view(weighted), k = detail::cpu_view(kinds);
-    cpu.submit("obstacle_features", [&cpu, band_views, classes, w, k, keep = bands, class_map, weighted, kinds] {
-      cpu.parallel_rows(classes.height,
-                        [&](int y0, int y1) { cpu::obstacle_features_rows(band_views, classes, w, k, y0, y1); });
+    cpu.submit("obstacle_features", [&cpu, band_views, band_count, classes, w, k, keep, class_map, weighted, kinds] {
+      cpu.parallel_rows(classes.height, [&](int y0, int y1) {
+        cpu::obstacle_features_rows(band_views.data(), band_count, classes, w, k, y0, y1);
+      });
     });
     return;
   }

@@ -18,7 +18,8 @@ std::uint8_t class_bits_of(const Lut& lut, const std::vector<std::string>& names
   for (const auto& name : names) {
     const auto& known = lut.class_names();
     const bool found = std::find(known.begin(), known.end(), name) != known.end();
-    require(found, "Perception", "config.ball_classes", "names '" + name + "', which the LUT does not have");
+    require(found, "Perception", "config.ball_classes",
+            [&] { return std::string("names '" + name + "', which the LUT does not have"); });
     bits = static_cast<std::uint8_t>(bits | (1u << lut.class_index(name)));
   }
   return bits;
@@ -46,9 +47,10 @@ Perception::Perception(const Executor& executor, const CameraModel& model, const
   // The Kinect v2 factory model works on libfreenect2's mirrored images (SPEC 1a).
   balls_.set_mirrored_cloud(model.is_kinect_v2());
   obstacles_.set_mirrored_cloud(model.is_kinect_v2());
-  require(format_matches_order(config_.registration.colour_format, lut.order()), "Perception", "lut",
-          std::string("was built for ") + (lut.order() == ChannelOrder::bgr ? "BGR" : "RGB") +
-              " but the colour format is " + to_string(config_.registration.colour_format));
+  require(format_matches_order(config_.registration.colour_format, lut.order()), "Perception", "lut", [&] {
+    return std::string(std::string("was built for ") + (lut.order() == ChannelOrder::bgr ? "BGR" : "RGB") +
+                       " but the colour format is " + to_string(config_.registration.colour_format));
+  });
   set_pose(robot_from_camera);
   if (config_.profile) executor_.set_profiling(true);
 }
@@ -84,7 +86,7 @@ const Detections& Perception::process(const Image& depth, const Image& colour) {
   out.obstacles.erase(std::remove_if(out.obstacles.begin(), out.obstacles.end(),
                                      [&](const ObstacleDetection& o) { return is_a_ball(o) || off_the_field(o); }),
                       out.obstacles.end());
-  if (config_.profile) out.stages = executor_.take_timings();
+  if (config_.profile) executor_.take_timings(out.stages);
   return out;
 }
 

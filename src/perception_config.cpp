@@ -23,7 +23,7 @@ void read_registration(ConfigReader r, RegistrationOptions& o) {
   r.text("colour_format", format);
   if (!format.empty()) {
     require(format == "bgr8" || format == "rgb8" || format == "bgrx8", r.where("colour_format").c_str(), "value",
-            "must be bgr8, rgb8 or bgrx8, got '" + format + "'");
+            [&] { return std::string("must be bgr8, rgb8 or bgrx8, got '" + format + "'"); });
     o.colour_format = format == "bgr8" ? PixelFormat::bgr8 : format == "rgb8" ? PixelFormat::rgb8 : PixelFormat::bgrx8;
   }
   r.reject_unknown_keys();
@@ -36,7 +36,8 @@ std::vector<MorphStep> read_morphology(const cv::FileNode& node, const std::stri
   for (const auto& item : node) {
     require(item.isString(), where.c_str(), "value", "must hold only the words erode and dilate");
     const std::string op = static_cast<std::string>(item);
-    require(op == "erode" || op == "dilate", where.c_str(), "value", "has '" + op + "'; use erode or dilate");
+    require(op == "erode" || op == "dilate", where.c_str(), "value",
+            [&] { return std::string("has '" + op + "'; use erode or dilate"); });
     steps.push_back({op == "erode" ? MorphOp::erode : MorphOp::dilate, threshold});
   }
   return steps;
@@ -128,7 +129,8 @@ PerceptionConfig PerceptionConfig::parse(const std::string& text, const std::str
 
 PerceptionConfig PerceptionConfig::load(const std::string& path) {
   std::ifstream file(path);
-  require(static_cast<bool>(file), "PerceptionConfig::load", "path", "'" + path + "' cannot be opened");
+  require(static_cast<bool>(file), "PerceptionConfig::load", "path",
+          [&] { return std::string("'" + path + "' cannot be opened"); });
   std::stringstream text;
   text << file.rdbuf();
   return parse(text.str(), path);

@@ -12,7 +12,8 @@ Eigen::Isometry3f robot_from_camera(float x, float y, float height, float yaw, f
   const std::pair<const char*, float> arguments[] = {{"x", x},     {"y", y},         {"height", height},
                                                      {"yaw", yaw}, {"pitch", pitch}, {"roll", roll}};
   for (const auto& [name, value] : arguments)
-    detail::require(std::isfinite(value), fn, name, "must be finite, got " + std::to_string(value));
+    detail::require(std::isfinite(value), fn, name,
+                    [&] { return std::string("must be finite, got " + std::to_string(value)); });
 
   // Columns: where the camera's X, Y and Z axes point in the robot frame with zero angles.
   Eigen::Matrix3f optical_to_robot;

@@ -51,19 +51,24 @@ std::int64_t join64(std::int32_t lo, std::int32_t hi) {
 }
 
 void require_canonical(std::int64_t bad_pixels) {
-  require(bad_pixels == 0, kCompute, "labels",
-          "has " + std::to_string(bad_pixels) +
-              " pixels whose label is not canonical (1 + the column-major index of the component's first pixel)");
+  require(bad_pixels == 0, kCompute, "labels", [&] {
+    return std::string(
+        "has " + std::to_string(bad_pixels) +
+        " pixels whose label is not canonical (1 + the column-major index of the component's first pixel)");
+  });
 }
 
 }  // namespace
 
 RegionStatistics::RegionStatistics(const Executor& executor, int width, int height) {
   const char* fn = "RegionStatistics";
-  require(width >= 0 && height >= 0, fn, "size",
-          "must be non-negative, got " + std::to_string(width) + "x" + std::to_string(height));
-  require(static_cast<long long>(width) * height < 2147483647LL, fn, "size",
-          "must have width * height < 2^31 - 1, got " + std::to_string(width) + "x" + std::to_string(height));
+  require(width >= 0 && height >= 0, fn, "size", [&] {
+    return std::string("must be non-negative, got " + std::to_string(width) + "x" + std::to_string(height));
+  });
+  require(static_cast<long long>(width) * height < 2147483647LL, fn, "size", [&] {
+    return std::string("must have width * height < 2^31 - 1, got " + std::to_string(width) + "x" +
+                       std::to_string(height));
+  });
   plan_ = std::make_shared<detail::RegionPlan>(executor, width, height);
   if (executor.backend() == Backend::cpu) {
     const auto chunks = static_cast<std::size_t>(plan_->numbering.numbering().chunks);
@@ -88,9 +93,10 @@ const std::vector<Region>& RegionStatistics::compute(const Image& labels, const 
   const Executor& executor = plan.executor;
   auto& backend = executor.impl();
   detail::require_image(backend, labels, PixelFormat::s32, kCompute, "labels");
-  require(labels.width() == plan.width && labels.height() == plan.height, kCompute, "labels",
-          "is " + std::to_string(labels.width()) + "x" + std::to_string(labels.height()) + " but the plan is for " +
-              std::to_string(plan.width) + "x" + std::to_string(plan.height));
+  require(labels.width() == plan.width && labels.height() == plan.height, kCompute, "labels", [&] {
+    return std::string("is " + std::to_string(labels.width()) + "x" + std::to_string(labels.height()) +
+                       " but the plan is for " + std::to_string(plan.width) + "x" + std::to_string(plan.height));
+  });
   if (cloud) {
     detail::require_image(backend, *cloud, PixelFormat::xyz_f32, kCompute, "cloud");
     detail::require_same_size(labels, *cloud, kCompute, "labels", "cloud");

@@ -30,12 +30,12 @@ constexpr int zbuffer_band_rows = 32;
 
 void validate_options(const RegistrationOptions& o) {
   require(std::isfinite(o.min_depth_mm) && o.min_depth_mm >= 0.0f, ctor, "options.min_depth_mm",
-          "must be finite and >= 0, got " + std::to_string(o.min_depth_mm));
+          [&] { return std::string("must be finite and >= 0, got " + std::to_string(o.min_depth_mm)); });
   require(std::isfinite(o.max_depth_mm) && o.max_depth_mm >= o.min_depth_mm, ctor, "options.max_depth_mm",
-          "must be finite and >= min_depth_mm, got " + std::to_string(o.max_depth_mm));
+          [&] { return std::string("must be finite and >= min_depth_mm, got " + std::to_string(o.max_depth_mm)); });
   const PixelFormat f = o.colour_format;
   require(f == PixelFormat::bgr8 || f == PixelFormat::rgb8 || f == PixelFormat::bgrx8, ctor, "options.colour_format",
-          std::string("must be bgr8, rgb8 or bgrx8, got ") + to_string(f));
+          [&] { return std::string(std::string("must be bgr8, rgb8 or bgrx8, got ") + to_string(f)); });
 }
 
 void push_camera(std::vector<float>& out, const PinholeCamera& c) {
@@ -207,18 +207,22 @@ void validate_frame(const Registration& reg, const Executor& ex, const Image& de
   detail::require_image_on(backend, depth, fn, "depth");
   detail::require_image_on(backend, colour, fn, "colour");
   require(depth.format() == PixelFormat::u16 || depth.format() == PixelFormat::f32, fn, "depth",
-          std::string("must be u16 or f32 millimetres, got ") + to_string(depth.format()));
+          [&] { return std::string(std::string("must be u16 or f32 millimetres, got ") + to_string(depth.format())); });
   const CameraModel& m = reg.model();
-  require(depth.width() == m.depth_width() && depth.height() == m.depth_height(), fn, "depth",
-          "is " + std::to_string(depth.width()) + "x" + std::to_string(depth.height()) + " but the depth camera is " +
-              std::to_string(m.depth_width()) + "x" + std::to_string(m.depth_height()));
-  require(colour.format() == reg.options().colour_format, fn, "colour",
-          std::string("must be ") + to_string(reg.options().colour_format) + " (options.colour_format), got " +
-              to_string(colour.format()));
-  require(colour.width() == m.colour_width() && colour.height() == m.colour_height(), fn, "colour",
-          "is " + std::to_string(colour.width()) + "x" + std::to_string(colour.height()) +
-              " but the colour camera is " + std::to_string(m.colour_width()) + "x" +
-              std::to_string(m.colour_height()));
+  require(depth.width() == m.depth_width() && depth.height() == m.depth_height(), fn, "depth", [&] {
+    return std::string("is " + std::to_string(depth.width()) + "x" + std::to_string(depth.height()) +
+                       " but the depth camera is " + std::to_string(m.depth_width()) + "x" +
+                       std::to_string(m.depth_height()));
+  });
+  require(colour.format() == reg.options().colour_format, fn, "colour", [&] {
+    return std::string(std::string("must be ") + to_string(reg.options().colour_format) +
+                       " (options.colour_format), got " + to_string(colour.format()));
+  });
+  require(colour.width() == m.colour_width() && colour.height() == m.colour_height(), fn, "colour", [&] {
+    return std::string("is " + std::to_string(colour.width()) + "x" + std::to_string(colour.height()) +
+                       " but the colour camera is " + std::to_string(m.colour_width()) + "x" +
+                       std::to_string(m.colour_height()));
+  });
 }
 
 cpu::LutShifts shifts_of(const DeviceLut& lut) {
@@ -283,9 +287,10 @@ void Registration::submit(const Image& depth, const Image& colour, const DeviceL
   cpu::LutShifts segment_shifts{};
   if (device_lut) {
     detail::require_image_on(p.ex.impl(), device_lut->table(), fn, "lut");
-    require(format_matches_order(colour.format(), device_lut->order()), fn, "lut",
-            std::string("was built for ") + (device_lut->order() == ChannelOrder::bgr ? "BGR" : "RGB") +
-                " order but the colour is " + to_string(colour.format()));
+    require(format_matches_order(colour.format(), device_lut->order()), fn, "lut", [&] {
+      return std::string(std::string("was built for ") + (device_lut->order() == ChannelOrder::bgr ? "BGR" : "RGB") +
+                         " order but the colour is " + to_string(colour.format()));
+    });
     segment_table = device_lut->table();
     segment_shifts = shifts_of(*device_lut);
   }

@@ -22,6 +22,10 @@
 #include "parvis/lut_segment.hpp"
 #include "parvis/morphology.hpp"
 #include "parvis/object_points.hpp"
+#include "parvis/opencv.hpp"
+#include "parvis/perception.hpp"
+#include "parvis/sim/renderer.hpp"
+#include "../examples/scene_lut.hpp"
 #include "parvis/pose.hpp"
 #include "parvis/select_classes.hpp"
 #include "test_images.hpp"
@@ -147,22 +151,19 @@ class Memory : public testing::Test {
 #ifdef PARVIS_TEST_SANITIZED
     GTEST_SKIP() << "operator new is not replaced under a sanitizer (see the top of test_memory.cpp)";
 #endif
-    // The backend's price of one submission, measured on the cheapest one (a fill). The CPU backend
-    // queues each launch as a std::function whose captures exceed its small-buffer, so today this
-    // is about 1 (plus the deque's node now and then); a backend without it measures 0.
+    // The backend's price of one submission, measured on the cheapest one (a fill): the CPU
+    // backend keeps each closure inside a preallocated ring slot, so it must be 0.
     const Image scratch = ex_.allocate(8, 8, PixelFormat::u8);
     per_submission_ = allocations_per_frame(
         ex_, [&] { ex_.fill(scratch, 0); }, 1000);
+    EXPECT_EQ(per_submission_, 0.0) << "a CPU submission allocates";
   }
 
-  // Kernel code allocates nothing per frame: whatever is counted is the backend's per-submission
-  // price times the number of submissions (with half an allocation of slack for the deque).
-  // `known` counts allocations of kernel code that are known and reported (docs/robustness.md).
-  void expect_only_submission_cost(double measured, int submissions, const char* what, int known = 0) {
+  // A warm frame of kernel code allocates nothing, submissions included.
+  void expect_no_allocation(double measured, const char* what) {
     RecordProperty(std::string(what) + "_allocations_per_frame", std::to_string(measured));
-    std::printf("[ memory   ] %s: %.2f operator new per frame (%d submissions x %.2f per submission%s)\n", what,
-                measured, submissions, per_submission_, known ? " + known kernel allocations" : "");
-    EXPECT_LE(measured, submissions * per_submission_ + known + 0.5) << what;
+    std::printf("[ memory   ] %s: %.2f operator new per frame\n", what, measured);
+    EXPECT_EQ(measured, 0.0) << what;
   }
 
   const parvis::Executor ex_ = parvis::Executor::cpu(2);
@@ -176,22 +177,22 @@ TEST_F(Memory, LutSegmentWithADeviceLut) {
   const Image colour = ex_.allocate(512, 424, PixelFormat::bgrx8);
   const Image mask = ex_.allocate(512, 424, PixelFormat::u8);
   ex_.fill(colour, 77);
-  expect_only_submission_cost(
-      allocations_per_frame(ex_, [&] { parvis::lut_segment_class(ex_, colour, table, 0, mask); }), 1, "lut_segment");
+  expect_no_allocation(allocations_per_frame(ex_, [&] { parvis::lut_segment_class(ex_, colour, table, 0, mask); }),
+                       "lut_segment");
 }
 
 TEST_F(Memory, SelectClasses) {
   const Image classes = ex_.allocate(512, 424, PixelFormat::u8);
   const Image mask = ex_.allocate(512, 424, PixelFormat::u8);
-  expect_only_submission_cost(allocations_per_frame(ex_, [&] { parvis::select_classes(ex_, classes, 3, mask); }), 1,
-                              "select_classes");
+  expect_no_allocation(allocations_per_frame(ex_, [&] { parvis::select_classes(ex_, classes, 3, mask); }),
+                       "select_classes");
 }
 
 TEST_F(Memory, MorphologyPlan) {
   const Image in = ex_.allocate(512, 424, PixelFormat::u8);
   const Image out = ex_.allocate(512, 424, PixelFormat::u8);
   parvis::MorphologyPlan plan;  // erode then dilate: two passes
-  expect_only_submission_cost(allocations_per_frame(ex_, [&] { plan.run(ex_, in, out); }), 2, "MorphologyPlan");
+  expect_no_allocation(allocations_per_frame(ex_, [&] { plan.run(ex_, in, out); }), "MorphologyPlan");
 }
 
 TEST_F(Memory, HeightHistogramPlan) {
@@ -202,13 +203,7 @@ TEST_F(Memory, HeightHistogramPlan) {
   const Image cloud = ex_.allocate(512, 424, PixelFormat::xyz_f32);
   ex_.fill(cloud, 0x44);
   const auto pose = parvis::robot_from_camera(0, 0, 500, 0, 0.3f, 0);
-  // KNOWN, reported in docs/robustness.md: the CPU path of src/height_histogram.cpp builds a
-  // std::vector<HostView> of the band planes every frame (3 allocations as it grows to 3 planes)
-  // and the queued task copies it and the const std::vector<Image>& of bands (the latter twice,
-  // see ObjectPoints): 6 in all.
-  // Fixed-size arrays (at most max_height_bands planes) would make it 0.
-  expect_only_submission_cost(allocations_per_frame(ex_, [&] { plan.run(ex_, cloud, pose, bands); }), 1,
-                              "HeightHistogramPlan", 6);
+  expect_no_allocation(allocations_per_frame(ex_, [&] { plan.run(ex_, cloud, pose, bands); }), "HeightHistogramPlan");
 }
 
 TEST_F(Memory, ObjectPoints) {
@@ -218,12 +213,9 @@ TEST_F(Memory, ObjectPoints) {
   const Image classes = ex_.allocate(grid.cols, grid.rows, PixelFormat::u8);
   const Image objects = ex_.allocate(grid.cols, grid.rows, PixelFormat::u8);
   const parvis::ObjectPointOptions options;
-  // KNOWN, reported in docs/robustness.md: the queued task captures the const std::vector<Image>&
-  // argument by value, a const member that is copied once more when the lambda moves into the
-  // std::function: 2 allocations of kernel code (src/object_points.cpp) per frame.
-  expect_only_submission_cost(
-      allocations_per_frame(ex_, [&] { parvis::object_points(ex_, bands, grid, 0, 0, options, classes, objects); }), 1,
-      "object_points", 2);
+  expect_no_allocation(
+      allocations_per_frame(ex_, [&] { parvis::object_points(ex_, bands, grid, 0, 0, options, classes, objects); }),
+      "object_points");
 }
 
 TEST_F(Memory, GaussianPlanAndThreshold) {
@@ -231,19 +223,12 @@ TEST_F(Memory, GaussianPlanAndThreshold) {
   const Image smooth = ex_.allocate(160, 160, PixelFormat::f32);
   const Image binary = ex_.allocate(160, 160, PixelFormat::u8);
   parvis::GaussianPlan plan(parvis::obstacle_sigma_x, parvis::obstacle_sigma_y);
-  expect_only_submission_cost(allocations_per_frame(ex_, [&] { plan.run(ex_, in, smooth); }), 1, "GaussianPlan");
-  expect_only_submission_cost(allocations_per_frame(ex_, [&] { parvis::threshold(ex_, smooth, binary, 0.12f); }), 1,
-                              "threshold");
+  expect_no_allocation(allocations_per_frame(ex_, [&] { plan.run(ex_, in, smooth); }), "GaussianPlan");
+  expect_no_allocation(allocations_per_frame(ex_, [&] { parvis::threshold(ex_, smooth, binary, 0.12f); }), "threshold");
 }
 
-// The goal: a warm frame of both chains allocates nothing at all. It cannot hold while the CPU
-// backend pays per submission (its std::function queue), so until then this test says so and skips;
-// once a backend submission is free it runs and fails on any allocation left in kernel code.
+// A warm frame of both kernel chains allocates nothing at all.
 TEST_F(Memory, WarmChainsAllocateNothing) {
-  if (per_submission_ > 0.01)
-    GTEST_SKIP() << "KNOWN: the CPU backend allocates " << per_submission_
-                 << " times per submission (std::function with captures beyond its small buffer, and the "
-                    "deque's nodes); see docs/robustness.md";
   const Image colour = ex_.allocate(64, 48, PixelFormat::bgr8);
   const Image mask = ex_.allocate(64, 48, PixelFormat::u8);
   const Image ball = ex_.allocate(64, 48, PixelFormat::u8);
@@ -314,6 +299,32 @@ TEST_F(Memory, NoHeapGrowthOverALongRun) {
   const std::size_t after = mallinfo2().uordblks;
   std::printf("[ memory   ] heap in use: %zu bytes before, %zu after 3000 more frames\n", before, after);
   EXPECT_LE(after, before + 64 * 1024) << "the heap grew by " << (after - before) << " bytes over 3000 frames";
+}
+
+}  // namespace
+
+namespace {
+
+// The whole detection pipeline (registration with the fused LUT, both detectors, the filters and
+// the per-stage timings) on a warm CPU executor: a frame allocates nothing.
+TEST(MemoryPipeline, WarmPerceptionFrameAllocatesNothing) {
+#ifdef PARVIS_TEST_SANITIZED
+  GTEST_SKIP() << "operator new is not replaced under a sanitizer (see the top of test_memory.cpp)";
+#endif
+  const parvis::Executor ex = parvis::Executor::cpu(2);
+  const parvis::sim::Renderer renderer;
+  const parvis::sim::Frame frame = renderer.render(parvis::sim::default_scene(), 0);
+  parvis::Perception perception(ex, parvis::sim::camera_model(renderer.rig()), parvis_examples::scene_lut(),
+                                frame.robot_from_depth);
+  perception.set_field_pose(frame.field_from_robot);
+  const Image depth = ex.upload(parvis::host_view(frame.depth));
+  const Image colour = ex.upload(parvis::host_view(frame.colour));
+  std::size_t balls = 0;
+  const double per_frame = allocations_per_frame(
+      ex, [&] { balls = perception.process(depth, colour).balls.size(); }, 50);
+  std::printf("[ memory   ] Perception::process: %.2f operator new per frame\n", per_frame);
+  EXPECT_EQ(per_frame, 0.0);
+  EXPECT_EQ(balls, 2u);  // it really ran the pipeline
 }
 
 }  // namespace

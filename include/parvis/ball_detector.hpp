@@ -36,7 +36,7 @@ class BallDetector {
   // Waits for the frame's result; the list lives in the detector until the next detect() (warm
   // frames allocate nothing).
   const std::vector<BallDetection>& detect(const Image& class_mask, const Image& cloud,
-                                    const Eigen::Isometry3f& robot_from_camera);
+                                           const Eigen::Isometry3f& robot_from_camera);
 
   const BallDetectorConfig& config() const { return config_; }
   // Clouds from left-right mirrored images (the Kinect v2 factory model): X is negated on reading,

@@ -68,6 +68,8 @@ class Executor {
   // them in submission order, clearing the record.
   void set_profiling(bool enabled) const;
   std::vector<StageTiming> take_timings() const;
+  // The same into `out`, reusing its storage: a warm frame allocates nothing.
+  void take_timings(std::vector<StageTiming>& out) const;
 
   // Builds every OpenCL program variant so that the first frame pays no compilation.
   void warm_up() const;

@@ -81,6 +81,8 @@ CpuBackend::CpuBackend(int threads) {
   if (threads < 0) throw_error("Executor::cpu: threads must be >= 0 (0 = all), got " + std::to_string(threads));
   threads_ = threads == 0 ? hardware : threads;
   arena_ = shared_arena(threads_);
+  ring_ = std::make_unique<Slot[]>(ring_size);
+  timings_.reserve(256);
   worker_ = std::thread([this] { worker_loop(); });
 }
 
@@ -135,18 +137,6 @@ void CpuBackend::fill(const Image& image, std::uint8_t value) {
   });
 }
 
-void CpuBackend::submit(const char* stage, std::function<void()> task) {
-  bool wake = false;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    queue_.push_back(Task{stage, std::move(task), profiling_});
-    submitted_.fetch_add(1, std::memory_order_release);
-    wake = worker_sleeping_;
-  }
-  // A spinning worker sees the count change; only a sleeping one needs the (costly) notification.
-  if (wake) wake_worker_.notify_one();
-}
-
 void CpuBackend::worker_loop() {
   std::uint64_t taken = 0;  // tasks this thread has popped; only it pops
   const auto work_or_stop = [&] {
@@ -155,30 +145,32 @@ void CpuBackend::worker_loop() {
   for (;;) {
     spin_until(work_or_stop, worker_spin);
     std::unique_lock<std::mutex> lock(mutex_);
-    if (queue_.empty() && !stopping_.load()) {
+    if (head_ == tail_ && !stopping_.load()) {
       worker_sleeping_ = true;
-      wake_worker_.wait(lock, [this] { return stopping_.load() || !queue_.empty(); });
+      wake_worker_.wait(lock, [this] { return stopping_.load() || head_ != tail_; });
       worker_sleeping_ = false;
     }
-    if (queue_.empty()) return;  // stopping, and nothing left to run
-    Task task = std::move(queue_.front());
-    queue_.pop_front();
+    if (head_ == tail_) return;  // stopping, and nothing left to run
+    // The slot stays ours until head_ moves on, so it runs in place, outside the lock.
+    Slot& slot = ring_[head_ % ring_size];
     ++taken;
     lock.unlock();
     const auto start = std::chrono::steady_clock::now();
     std::exception_ptr failure;
     try {
-      task.run();
+      slot.task.run();
     } catch (...) {
       failure = std::current_exception();
     }
     const auto end = std::chrono::steady_clock::now();
-    task.run = nullptr;  // the closure's captures (images) are released before the task counts as done
+    slot.task.reset();  // the closure's captures (images) are released before the task counts as done
     lock.lock();
     if (failure && !failure_) failure_ = failure;
-    if (task.timed) timings_.push_back({task.stage, std::chrono::duration<double, std::milli>(end - start).count()});
+    if (slot.timed) timings_.push_back({slot.stage, std::chrono::duration<double, std::milli>(end - start).count()});
+    ++head_;
     completed_.fetch_add(1, std::memory_order_release);
     if (waiters_ > 0) wake_waiters_.notify_all();
+    if (space_waiters_ > 0) wake_submitters_.notify_all();
   }
 }
 
@@ -207,12 +199,15 @@ void CpuBackend::set_profiling(bool enabled) {
   profiling_ = enabled;
 }
 
-std::vector<StageTiming> CpuBackend::take_timings() {
+void CpuBackend::take_timings(std::vector<StageTiming>& out) {
   finish();
   std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<StageTiming> out;
-  out.swap(timings_);
-  return out;
+  out.resize(timings_.size());
+  for (std::size_t i = 0; i < timings_.size(); ++i) {
+    out[i].stage.assign(timings_[i].stage);  // reuses the string's capacity from earlier frames
+    out[i].milliseconds = timings_[i].milliseconds;
+  }
+  timings_.clear();
 }
 
 CpuBackend& cpu_backend(const Executor& executor) {

@@ -10,9 +10,8 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
-#include <deque>
 #include <exception>
-#include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -21,6 +20,7 @@
 #include <tbb/task_arena.h>
 
 #include "backend_impl.hpp"
+#include "cpu/inline_task.hpp"
 #include "cpu/tsan_annotations.hpp"
 
 namespace parvis::detail {
@@ -41,13 +41,32 @@ class CpuBackend final : public BackendImpl {
   void fill(const Image& image, std::uint8_t value) override;
   void finish() override;
   void set_profiling(bool enabled) override;
-  std::vector<StageTiming> take_timings() override;
+  void take_timings(std::vector<StageTiming>& out) override;
   void warm_up() override {}
 
   int threads() const { return threads_; }
 
   // Queues `task` behind earlier submissions. A task that throws is reported by finish().
-  void submit(const char* stage, std::function<void()> task);
+  template <typename F>
+  void submit(const char* stage, F&& task) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    // A full ring means the caller is far ahead of the work: wait for a slot (back-pressure).
+    if (tail_ - head_ == ring_size) {
+      ++space_waiters_;
+      wake_submitters_.wait(lock, [this] { return tail_ - head_ < ring_size; });
+      --space_waiters_;
+    }
+    Slot& slot = ring_[tail_ % ring_size];
+    slot.stage = stage;
+    slot.timed = profiling_;
+    slot.task.emplace(std::forward<F>(task));
+    ++tail_;
+    submitted_.fetch_add(1, std::memory_order_release);
+    const bool wake = worker_sleeping_;
+    lock.unlock();
+    // A spinning worker sees the count change; only a sleeping one needs the (costly) notification.
+    if (wake) wake_worker_.notify_one();
+  }
 
   // Below this many units of work (a launcher passes pixels, or points) a loop runs as one chunk on
   // the calling thread: waking the workers and joining them costs more than the split saves.
@@ -107,11 +126,16 @@ class CpuBackend final : public BackendImpl {
   }
 
  private:
-  struct Task {
-    const char* stage;
-    std::function<void()> run;
-    bool timed;  // profiling was on when it was submitted
+  struct Slot {
+    const char* stage = nullptr;
+    bool timed = false;  // profiling was on when it was submitted
+    InlineTask task;
   };
+  struct Timing {
+    const char* stage;
+    double milliseconds;
+  };
+  static constexpr std::uint64_t ring_size = 64;
   bool runs_inline(int parts, std::size_t work) const { return threads_ == 1 || parts < 2 || work < inline_work; }
   void worker_loop();
 
@@ -120,7 +144,10 @@ class CpuBackend final : public BackendImpl {
   std::mutex mutex_;
   std::condition_variable wake_worker_;
   std::condition_variable wake_waiters_;
-  std::deque<Task> queue_;
+  std::condition_variable wake_submitters_;
+  std::unique_ptr<Slot[]> ring_;
+  std::uint64_t head_ = 0, tail_ = 0;  // slots [head_, tail_) are queued; the worker runs ring_[head_]
+  int space_waiters_ = 0;
   // Tasks queued and tasks done since construction, readable without the mutex so that the worker
   // and finish() can spin on them; written under the mutex so that sleepers never miss a change.
   std::atomic<std::uint64_t> submitted_{0};
@@ -130,7 +157,7 @@ class CpuBackend final : public BackendImpl {
   int waiters_ = 0;
   bool profiling_ = false;
   std::exception_ptr failure_;
-  std::vector<StageTiming> timings_;
+  std::vector<Timing> timings_;  // capacity kept across frames
   std::thread worker_;
 };
 

@@ -155,25 +155,22 @@ void OpenClBackend::set_profiling(bool enabled) {
   profiling_ = enabled;
 }
 
-std::vector<StageTiming> OpenClBackend::take_timings() {
+void OpenClBackend::take_timings(std::vector<StageTiming>& out) {
   finish();
-  std::vector<std::pair<const char*, cl::Event>> events;
-  {
-    std::lock_guard<std::mutex> lock(launch_mutex_);
-    events.swap(events_);
-  }
-  std::vector<StageTiming> timings;
-  timings.reserve(events.size());
+  std::lock_guard<std::mutex> lock(launch_mutex_);
+  out.resize(events_.size());
   try {
-    for (auto& [stage, event] : events) {
-      const auto start = event.getProfilingInfo<CL_PROFILING_COMMAND_START>();
-      const auto end = event.getProfilingInfo<CL_PROFILING_COMMAND_END>();
-      timings.push_back({stage, static_cast<double>(end - start) * 1e-6});
+    for (std::size_t i = 0; i < events_.size(); ++i) {
+      const auto start = events_[i].second.getProfilingInfo<CL_PROFILING_COMMAND_START>();
+      const auto end = events_[i].second.getProfilingInfo<CL_PROFILING_COMMAND_END>();
+      out[i].stage.assign(events_[i].first);  // reuses the string's capacity from earlier frames
+      out[i].milliseconds = static_cast<double>(end - start) * 1e-6;
     }
   } catch (const cl::Error& error) {
+    events_.clear();
     throw_cl_error(error, "reading profiling events");
   }
-  return timings;
+  events_.clear();  // keeps its capacity for the next frame
 }
 
 cl::Program OpenClBackend::program(const char* source_name, const std::string& options) {

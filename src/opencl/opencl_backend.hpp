@@ -39,7 +39,7 @@ class OpenClBackend final : public BackendImpl {
   void fill(const Image& image, std::uint8_t value) override;
   void finish() override;
   void set_profiling(bool enabled) override;
-  std::vector<StageTiming> take_timings() override;
+  void take_timings(std::vector<StageTiming>& out) override;
   void warm_up() override;
 
   const cl::Device& device() const { return device_; }

@@ -1,13 +1,13 @@
 #pragma once
 // CPU body of the obstacle cell features, rows [y0, y1).
 #include <cstdint>
-#include <vector>
+#include <cstddef>
 
 #include "parvis/host_view.hpp"
 
 namespace parvis::cpu {
 
-inline void obstacle_features_rows(const std::vector<ConstHostView>& bands, const ConstHostView& classes,
+inline void obstacle_features_rows(const ConstHostView* bands, std::size_t band_count, const ConstHostView& classes,
                                    const HostView& weighted, const HostView& kinds, int y0, int y1) {
   for (int y = y0; y < y1; ++y) {
     const std::uint8_t* c = classes.row(y);
@@ -15,7 +15,7 @@ inline void obstacle_features_rows(const std::vector<ConstHostView>& bands, cons
     float* k = kinds.row_as<float>(y);
     for (int x = 0; x < classes.width; ++x) {
       std::uint32_t points = 0;
-      for (const auto& band : bands) points += band.row_as<const std::uint32_t>(y)[x];
+      for (std::size_t b = 0; b < band_count; ++b) points += bands[b].row_as<const std::uint32_t>(y)[x];
       // Counts beyond 2^24 / width would lose exactness in float; a 50 mm cell never holds that many.
       const auto p = static_cast<float>(points);
       w[3 * x] = p * static_cast<float>(x);
