@@ -26,6 +26,7 @@ class BackendImpl {
   virtual void fill(const Image& image, std::uint8_t value) = 0;
   virtual void finish() = 0;
   virtual void set_profiling(bool enabled) = 0;
+  virtual bool profiling() const = 0;
   // Waits, then moves the recorded timings into `out` (reusing its storage), clearing the record.
   virtual void take_timings(std::vector<StageTiming>& out) = 0;
   virtual void warm_up() = 0;

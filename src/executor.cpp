@@ -177,6 +177,9 @@ void Executor::finish() const {
 void Executor::set_profiling(bool enabled) const {
   impl_->set_profiling(enabled);
 }
+bool Executor::profiling() const {
+  return impl_->profiling();
+}
 std::vector<StageTiming> Executor::take_timings() const {
   std::vector<StageTiming> out;
   impl_->take_timings(out);

@@ -52,7 +52,6 @@ Perception::Perception(const Executor& executor, const CameraModel& model, const
                        " but the colour format is " + to_string(config_.registration.colour_format));
   });
   set_pose(robot_from_camera);
-  if (config_.profile) executor_.set_profiling(true);
 }
 
 void Perception::set_pose(const Eigen::Isometry3f& robot_from_camera) {
@@ -68,6 +67,9 @@ void Perception::set_field_pose(const Eigen::Isometry3f& field_from_robot) {
 }
 
 const Detections& Perception::process(const Image& depth, const Image& colour) {
+  // Profiling is switched on for this frame only, so a shared executor is left as it was found.
+  const bool was_profiling = executor_.profiling();
+  if (config_.profile) executor_.set_profiling(true);
   registration_.run(depth, colour, device_lut_);
   Detections& out = detections_;
   out.balls = balls_.detect(registration_.class_mask(), registration_.point_cloud(), pose_);  // reuses capacity
@@ -86,7 +88,12 @@ const Detections& Perception::process(const Image& depth, const Image& colour) {
   out.obstacles.erase(std::remove_if(out.obstacles.begin(), out.obstacles.end(),
                                      [&](const ObstacleDetection& o) { return is_a_ball(o) || off_the_field(o); }),
                       out.obstacles.end());
-  if (config_.profile) executor_.take_timings(out.stages);
+  if (config_.profile) {
+    executor_.take_timings(out.stages);
+    executor_.set_profiling(was_profiling);
+  } else {
+    out.stages.clear();
+  }
   return out;
 }
 

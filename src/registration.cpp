@@ -38,6 +38,8 @@ void validate_options(const RegistrationOptions& o) {
           [&] { return std::string(std::string("must be bgr8, rgb8 or bgrx8, got ") + to_string(f)); });
 }
 
+#ifdef PARVIS_WITH_OPENCL
+// The model's numbers as one float array for the OpenCL table kernel.
 void push_camera(std::vector<float>& out, const PinholeCamera& c) {
   out.insert(out.end(), {c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.k3, c.p1, c.p2});
 }
@@ -65,6 +67,7 @@ std::vector<float> kernel_parameters(const CameraModel& model) {
   }
   return out;
 }
+#endif
 
 template <typename T>
 T* host_array(const Image& image) {
@@ -240,7 +243,7 @@ void cpu_map(const CameraModel& model, const ConstHostView& depth, const std::in
   if (const auto* k = model.kinect_v2()) {
     const cpu::KinectProjector project{map_x, y_c, k->colour.shift_m, k->colour.fx, k->colour.cx + 0.5f, cw};
 #if PARVIS_REGISTRATION_AVX2
-    if (cpu::registration_has_avx2()) {
+    if (cpu::cpu_has_avx2()) {
       cpu::map_rows_kinect_avx2<Depth, Channels, ColourNow>(depth, sample, project, k->depth, z_min, z_max, cw, colour,
                                                             lut, out, y0, y1);
       return;

@@ -110,6 +110,7 @@ TEST_P(ExecutorTest, ProfilingRecordsEveryLaunchByStage) {
   const parvis::Image colour = ex().allocate(64, 8, PixelFormat::bgr8);
   const parvis::Image mask = ex().allocate(64, 8, PixelFormat::u8);
   ex().fill(colour, 0);
+  ex().take_timings();  // whatever earlier tests on this shared executor recorded
   ex().set_profiling(true);
   parvis::lut_segment(ex(), colour, device_lut, mask);
   parvis::lut_segment(ex(), colour, device_lut, mask);

@@ -112,7 +112,7 @@ void compare(int w, int h, unsigned seed, bool with_lut) {
 }
 
 TEST(RegistrationAvx2, MatchesScalarMapPass) {
-  if (!cpu::registration_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+  if (!cpu::cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
   for (const int w : {512, 509, 263, 7}) {
     compare<std::uint16_t, 4, false>(w, 23, 1u + static_cast<unsigned>(w), false);
     compare<std::uint16_t, 4, true>(w, 23, 2u + static_cast<unsigned>(w), true);

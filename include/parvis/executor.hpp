@@ -67,6 +67,7 @@ class Executor {
   // Off by default. While on, every launch records a StageTiming; take_timings() waits and returns
   // them in submission order, clearing the record.
   void set_profiling(bool enabled) const;
+  bool profiling() const;
   std::vector<StageTiming> take_timings() const;
   // The same into `out`, reusing its storage: a warm frame allocates nothing.
   void take_timings(std::vector<StageTiming>& out) const;

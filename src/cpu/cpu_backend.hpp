@@ -41,6 +41,7 @@ class CpuBackend final : public BackendImpl {
   void fill(const Image& image, std::uint8_t value) override;
   void finish() override;
   void set_profiling(bool enabled) override;
+  bool profiling() const override { return profiling_; }
   void take_timings(std::vector<StageTiming>& out) override;
   void warm_up() override {}
 
@@ -155,7 +156,7 @@ class CpuBackend final : public BackendImpl {
   std::atomic<bool> stopping_{false};
   bool worker_sleeping_ = false;
   int waiters_ = 0;
-  bool profiling_ = false;
+  std::atomic<bool> profiling_{false};
   std::exception_ptr failure_;
   std::vector<Timing> timings_;  // capacity kept across frames
   std::thread worker_;

@@ -3,6 +3,7 @@
 // (source, options) and cached, kernels launched under a lock so one executor can be shared by
 // threads.
 
+#include <atomic>
 #include <map>
 #include <mutex>
 #include <string>
@@ -39,6 +40,7 @@ class OpenClBackend final : public BackendImpl {
   void fill(const Image& image, std::uint8_t value) override;
   void finish() override;
   void set_profiling(bool enabled) override;
+  bool profiling() const override { return profiling_; }
   void take_timings(std::vector<StageTiming>& out) override;
   void warm_up() override;
 
@@ -81,7 +83,7 @@ class OpenClBackend final : public BackendImpl {
   std::map<std::string, cl::Program> programs_;
   std::mutex launch_mutex_;
   std::map<std::string, cl::Kernel> kernels_;
-  bool profiling_ = false;
+  std::atomic<bool> profiling_{false};
   std::vector<std::pair<const char*, cl::Event>> events_;
 };
 

@@ -15,21 +15,12 @@
 
 #include "parvis/host_view.hpp"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#include <immintrin.h>
+#include "parvis/cpu/simd.hpp"
+#ifdef PARVIS_X86_AVX2
 #define PARVIS_GAUSSIAN_AVX2 1
 #endif
 
 namespace parvis::cpu {
-
-#if defined(PARVIS_GAUSSIAN_AVX2) && !defined(PARVIS_CPU_HAS_AVX2)
-#define PARVIS_CPU_HAS_AVX2 1
-// Shared by the CPU bodies that dispatch to AVX2 (each header may be included alone).
-inline bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
-#endif
 
 #ifdef PARVIS_GAUSSIAN_AVX2
 // Eight consecutive inputs as floats.

@@ -16,8 +16,8 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#include <immintrin.h>
+#include "parvis/cpu/simd.hpp"
+#ifdef PARVIS_X86_AVX2
 #define PARVIS_REGISTRATION_AVX2 1
 #else
 #define PARVIS_REGISTRATION_AVX2 0
@@ -285,11 +285,6 @@ void map_rows(const ConstHostView& depth, const std::int32_t* sample, const Proj
 }
 
 #if PARVIS_REGISTRATION_AVX2
-// True when the CPU runs map_rows_kinect_avx2 (checked once; lut_segment.hpp keeps its own check).
-inline bool registration_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 
 // map_rows for the Kinect v2 model, eight pixels at a time: the same formulas in the same order,
 // multiply then add (no fused multiply-add) and correctly rounded division, so every output bit
