@@ -1,3 +1,6 @@
+# Before any target: the install interface below names CMAKE_INSTALL_INCLUDEDIR.
+include(GNUInstallDirs)
+
 # Every kernel adds its launcher as src/<kernel>.cpp; the glob keeps this list from being a merge point.
 file(GLOB PARVIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cpu/*.cpp)
 add_library(parvis ${PARVIS_SOURCES})
@@ -34,7 +37,6 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 if(PARVIS_INSTALL)
-  include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(TARGETS parvis EXPORT parvisTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
