@@ -2,7 +2,9 @@
 # The README's Quick start. Installs whatever Debian/Ubuntu packages are missing, builds, then
 #   demo: runs the detection demo on its built-in scene (pictures go to $PARVIS_OUT, default .)
 #   test: runs the whole test suite, builds a downstream project against the installed package and
-#         as a subdirectory, and checks that the benchmarks build and start.
+#         as a subdirectory, checks that the benchmarks build and start, then runs the test suite
+#         again under the sanitizers and every fuzzer (.ci/robustness.sh; PARVIS_SANITIZERS=0
+#         skips that part on a laptop).
 set -euo pipefail
 mode="${1:-}"
 case "$mode" in demo | test) ;; *) echo "usage: bash .ci/quickstart.sh demo|test" >&2; exit 2 ;; esac
@@ -57,4 +59,7 @@ cmake --build "$build/downstream-subdir" -j "$jobs" > /dev/null
 
 echo "quickstart: benchmarks start"
 PARVIS_BENCH_BACKENDS=cpu "$build/bench/parvis_bench" --benchmark_filter='lut_segment/cpu/512x424' --benchmark_min_time=0.01 > /dev/null
+if [ "${PARVIS_SANITIZERS:-1}" != 0 ]; then
+  bash "$root/.ci/robustness.sh"
+fi
 echo "quickstart: all tests passed"
