@@ -1,8 +1,11 @@
 // Separable Gaussian (SPEC section 8) and threshold: one work item per output pixel.
 // parvis-variants: -DINPUT_U8=1 | -DINPUT_U8=0
 //
-// Each pixel's sum starts at 0 and adds w[k] * v in increasing k over the taps inside the image,
-// the same order as the CPU body, so the results are identical (FP_CONTRACT is off).
+// With c the centre value, v(-i) / v(+i) the values i taps to either side (0.0f outside the image)
+// and w_i the weight of tap radius + i, each pixel is
+//     ((w_0 c + w_1 (v(-1) + v(+1))) + w_2 (v(-2) + v(+2))) + ... + w_r (v(-r) + v(+r)),
+// the same expression as the CPU body, outside taps included as +0.0f, so the results are
+// identical (FP_CONTRACT is off).
 
 #if INPUT_U8
 #define INPUT_TYPE uchar
@@ -17,10 +20,12 @@ __kernel void gaussian_horizontal(__global const INPUT_TYPE* src, uint src_offse
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
   __global const INPUT_TYPE* row = PARVIS_CONST_ROW(INPUT_TYPE, src, src_offset, src_stride, y);
-  float sum = 0.0f;
-  for (int k = 0; k <= 2 * radius; ++k) {
-    const int sx = x + k - radius;
-    if (sx >= 0 && sx < width) sum = sum + weights[k] * (float)row[sx];
+  __constant const float* wc = weights + radius;
+  float sum = wc[0] * (float)row[x];
+  for (int i = 1; i <= radius; ++i) {
+    const float left = x - i >= 0 ? (float)row[x - i] : 0.0f;
+    const float right = x + i < width ? (float)row[x + i] : 0.0f;
+    sum = sum + wc[i] * (left + right);
   }
   PARVIS_ROW(float, dst, dst_offset, dst_stride, y)[x] = sum;
 }
@@ -31,10 +36,12 @@ __kernel void gaussian_vertical(__global const float* src, uint src_offset, uint
   const int x = get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
-  float sum = 0.0f;
-  for (int k = 0; k <= 2 * radius; ++k) {
-    const int sy = y + k - radius;
-    if (sy >= 0 && sy < height) sum = sum + weights[k] * PARVIS_CONST_ROW(float, src, src_offset, src_stride, sy)[x];
+  __constant const float* wc = weights + radius;
+  float sum = wc[0] * PARVIS_CONST_ROW(float, src, src_offset, src_stride, y)[x];
+  for (int i = 1; i <= radius; ++i) {
+    const float up = y - i >= 0 ? PARVIS_CONST_ROW(float, src, src_offset, src_stride, y - i)[x] : 0.0f;
+    const float down = y + i < height ? PARVIS_CONST_ROW(float, src, src_offset, src_stride, y + i)[x] : 0.0f;
+    sum = sum + wc[i] * (up + down);
   }
   PARVIS_ROW(float, dst, dst_offset, dst_stride, y)[x] = sum;
 }

@@ -2,6 +2,7 @@
 // (parvis/cpu/gaussian.hpp) or kernels/gaussian.cl; GaussianPlan owns the intermediate image.
 #include "parvis/gaussian.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -104,17 +105,30 @@ void GaussianPlan::run(const Executor& executor, const Image& in, const Image& o
             detail::pixels(src));
         return;
       }
+      // Wide vertical kernels: two passes through the intermediate image, each thread with its own
+      // padded row and row of zeros (allocated on first use at a size, then reused).
+      const auto scratch = [](std::size_t floats) {
+        thread_local std::vector<float> buffer;
+        if (buffer.size() < floats) buffer.resize(floats);
+        return buffer.data();
+      };
       cpu.parallel_rows(
           src.height,
           [&](int y0, int y1) {
+            float* padded = scratch(cpu::gaussian_padded_floats(src.width, rx));
             if (input_u8)
-              cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1);
+              cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1, padded);
             else
-              cpu::gaussian_rows_horizontal<float>(src, wx->data(), rx, mid, y0, y1);
+              cpu::gaussian_rows_horizontal<float>(src, wx->data(), rx, mid, y0, y1, padded);
           },
           detail::pixels(src));
       cpu.parallel_rows(
-          src.height, [&](int y0, int y1) { cpu::gaussian_rows_vertical(as_const(mid), wy->data(), ry, dst, y0, y1); },
+          src.height,
+          [&](int y0, int y1) {
+            float* zeros = scratch(static_cast<std::size_t>(src.width));
+            std::fill(zeros, zeros + src.width, 0.0f);
+            cpu::gaussian_rows_vertical(as_const(mid), wy->data(), ry, dst, y0, y1, zeros);
+          },
           detail::pixels(src));
     });
     return;

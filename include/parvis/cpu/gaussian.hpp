@@ -1,14 +1,18 @@
 #pragma once
 // CPU bodies of the separable Gaussian and the threshold, on row ranges of host views.
 //
-// Every output pixel is the float sum ((0 + w_0 v_0) + w_1 v_1) + ... over the taps inside the
-// image, in increasing tap order, exactly as kernels/gaussian.cl sums it, so both backends agree to
-// the bit. The portable loops run tap by tap over a whole row, which keeps each pixel's order and
-// lets the compiler vectorise across pixels. On x86-64 CPUs with AVX2 (checked at run time) the
-// pixels whose taps are all inside the image instead keep 32 sums in registers across all taps, so
-// a tap costs one load per 8 pixels rather than a load, a load and a store of the sums; each lane
-// adds the same products in the same order (a separate multiply and add, never a fused one), so
-// the bits do not change.
+// Every output pixel of a pass is, with c the centre value, v(-i) / v(+i) the values i taps to
+// either side (0.0f where outside the image) and w_i the weight of tap radius + i:
+//     ((w_0 c + w_1 (v(-1) + v(+1))) + w_2 (v(-2) + v(+2))) + ... + w_r (v(-r) + v(+r)),
+// exactly as kernels/gaussian.cl sums it, so both backends agree to the bit. Folding the symmetric
+// taps (the weights are symmetric: exp(-i^2 / 2 sigma^2) is even) costs a pixel r + 1 multiplies
+// and 2r adds instead of 2r + 1 of each. Outside taps are real +0.0f values that take part in the
+// adds (never skipped), so the order is one fixed expression for every pixel, border or not.
+// Each input row is first copied as floats between `radius` zeros, and the vertical pass reads a
+// row of zeros for rows outside the image, so every pixel takes the same loop. The vector loops
+// (AVX-512 or AVX2, checked at run time) do per lane the same IEEE operations in the same order
+// as the scalar one (separate multiplies and adds, never fused), so the bits never depend on the
+// path taken.
 
 #include <algorithm>
 #include <cstdint>
@@ -23,262 +27,264 @@
 namespace parvis::cpu {
 
 #ifdef PARVIS_GAUSSIAN_AVX2
-// Eight consecutive inputs as floats.
-__attribute__((target("avx2"))) inline __m256 gaussian_load8_avx2(const float* p) {
-  return _mm256_loadu_ps(p);
-}
-__attribute__((target("avx2"))) inline __m256 gaussian_load8_avx2(const std::uint8_t* p) {
-  return _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
-}
-
-// Horizontal pass over pixels [x0, x1) of one row, every tap of which lies inside the row; returns
-// the first pixel it did not do (the caller finishes the rest with the scalar loop).
-template <typename T>
-__attribute__((target("avx2"))) int gaussian_span_horizontal_avx2(const T* src, const float* weights, int radius,
-                                                                  float* dst, int x0, int x1) {
-  const int taps = 2 * radius + 1;
-  int x = x0;
-  for (; x + 32 <= x1; x += 32) {
-    __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
-    const T* p = src + x - radius;
-    for (int k = 0; k < taps; ++k, ++p) {
-      const __m256 wk = _mm256_set1_ps(weights[k]);
-      a0 = _mm256_add_ps(a0, _mm256_mul_ps(wk, gaussian_load8_avx2(p)));
-      a1 = _mm256_add_ps(a1, _mm256_mul_ps(wk, gaussian_load8_avx2(p + 8)));
-      a2 = _mm256_add_ps(a2, _mm256_mul_ps(wk, gaussian_load8_avx2(p + 16)));
-      a3 = _mm256_add_ps(a3, _mm256_mul_ps(wk, gaussian_load8_avx2(p + 24)));
-    }
-    _mm256_storeu_ps(dst + x, a0);
-    _mm256_storeu_ps(dst + x + 8, a1);
-    _mm256_storeu_ps(dst + x + 16, a2);
-    _mm256_storeu_ps(dst + x + 24, a3);
-  }
-  for (; x + 8 <= x1; x += 8) {
-    __m256 a = _mm256_setzero_ps();
-    const T* p = src + x - radius;
-    for (int k = 0; k < taps; ++k, ++p)
-      a = _mm256_add_ps(a, _mm256_mul_ps(_mm256_set1_ps(weights[k]), gaussian_load8_avx2(p)));
-    _mm256_storeu_ps(dst + x, a);
-  }
-  return x;
-}
-
-// Horizontal pass over the few pixels [x0, x1) near a row's ends (x1 - x0 <= 40, radius <= 32) through
-// a zero-padded float copy of their taps, so that they too take vector steps instead of a chain of
-// scalar adds each. A tap outside the row then adds w * 0 = +0 (finite weights), which leaves a sum
-// unchanged: a sum that starts at +0 never becomes -0 (x + y is -0 only when both are), and
-// x + (+0) = x for every other x, NaN included. So the bits equal those of the sum that skips it.
-template <typename T>
-__attribute__((target("avx2"))) void gaussian_edge_horizontal_avx2(const T* src, int w, const float* weights,
-                                                                   int radius, float* dst, int x0, int x1) {
-  alignas(32) float padded[40 + 2 * 32];
-  alignas(32) float sums[40];
-  const int n8 = (x1 - x0 + 7) / 8 * 8;
-  for (int i = 0; i < n8 + 2 * radius; ++i) {
-    const int sx = x0 - radius + i;
-    padded[i] = sx >= 0 && sx < w ? static_cast<float>(src[sx]) : 0.0f;
-  }
-  gaussian_span_horizontal_avx2<float>(padded + radius, weights, radius, sums, 0, n8);
-  for (int x = x0; x < x1; ++x) dst[x] = sums[x - x0];
-}
-
-// Vertical pass over pixels [0, w) of one output row from `count` source rows (the taps inside the
-// image, in tap order) with their weights; returns the first pixel it did not do.
-__attribute__((target("avx2"))) inline int gaussian_span_vertical_avx2(const float* const* rows, const float* weights,
-                                                                       int count, float* dst, int w) {
-  int x = 0;
-  for (; x + 32 <= w; x += 32) {
-    __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
-    for (int k = 0; k < count; ++k) {
-      const __m256 wk = _mm256_set1_ps(weights[k]);
-      const float* p = rows[k] + x;
-      a0 = _mm256_add_ps(a0, _mm256_mul_ps(wk, _mm256_loadu_ps(p)));
-      a1 = _mm256_add_ps(a1, _mm256_mul_ps(wk, _mm256_loadu_ps(p + 8)));
-      a2 = _mm256_add_ps(a2, _mm256_mul_ps(wk, _mm256_loadu_ps(p + 16)));
-      a3 = _mm256_add_ps(a3, _mm256_mul_ps(wk, _mm256_loadu_ps(p + 24)));
-    }
-    _mm256_storeu_ps(dst + x, a0);
-    _mm256_storeu_ps(dst + x + 8, a1);
-    _mm256_storeu_ps(dst + x + 16, a2);
-    _mm256_storeu_ps(dst + x + 24, a3);
-  }
-  for (; x + 8 <= w; x += 8) {
-    __m256 a = _mm256_setzero_ps();
-    for (int k = 0; k < count; ++k)
-      a = _mm256_add_ps(a, _mm256_mul_ps(_mm256_set1_ps(weights[k]), _mm256_loadu_ps(rows[k] + x)));
-    _mm256_storeu_ps(dst + x, a);
-  }
-  return x;
+inline bool cpu_has_avx512f() {
+  static const bool has = __builtin_cpu_supports("avx512f");
+  return has;
 }
 #endif
 
-// One horizontal output pixel, summing only the taps inside the row (for the borders and leftovers).
-template <typename T>
-inline float gaussian_pixel_horizontal(const T* src, const float* weights, int radius, int w, int x) {
-  // Taps k with 0 <= x + k - radius < w, in increasing order.
-  const int k0 = std::max(0, radius - x), k1 = std::min(2 * radius, w - 1 - x + radius);
-  float sum = 0.0f;
-  for (int k = k0; k <= k1; ++k) sum = sum + weights[k] * static_cast<float>(src[x + k - radius]);
+// Floats of a zero-padded row: radius zeros, w values, radius zeros, rounded up to 16 floats.
+inline std::size_t gaussian_padded_floats(int width, int radius) {
+  return (static_cast<std::size_t>(width) + 2 * static_cast<std::size_t>(radius) + 15) / 16 * 16;
+}
+
+// Scalar horizontal pixel from the padded row (p points at the centre; wc at the centre weight).
+inline float gaussian_fold_pixel(const float* p, const float* wc, int radius) {
+  float sum = wc[0] * p[0];
+  for (int i = 1; i <= radius; ++i) sum = sum + wc[i] * (p[-i] + p[i]);
   return sum;
 }
 
-// One row of the horizontal pass: `w` inputs (T = std::uint8_t or float) -> `w` floats.
-template <typename T>
-void gaussian_row_horizontal(const T* __restrict src, int w, const float* weights, int radius, float* __restrict dst) {
 #ifdef PARVIS_GAUSSIAN_AVX2
-  if (cpu_has_avx2()) {
-    // Pixels [radius, w - radius) have every tap inside the row.
-    const int inner0 = std::min(radius, w), inner1 = std::max(inner0, w - radius);
-    const int done = gaussian_span_horizontal_avx2<T>(src, weights, radius, dst, inner0, inner1);
-    if (radius <= 32 && w - done <= 40) {  // done >= inner0, so the right part also has at most 40
-      gaussian_edge_horizontal_avx2<T>(src, w, weights, radius, dst, 0, inner0);
-      gaussian_edge_horizontal_avx2<T>(src, w, weights, radius, dst, done, w);
-      return;
-    }
-    for (int x = 0; x < inner0; ++x) dst[x] = gaussian_pixel_horizontal(src, weights, radius, w, x);
-    for (int x = done; x < w; ++x) dst[x] = gaussian_pixel_horizontal(src, weights, radius, w, x);
-    return;
-  }
-#endif
-  std::fill(dst, dst + w, 0.0f);
-  for (int k = 0; k <= 2 * radius; ++k) {
-    const int shift = k - radius;
-    const float weight = weights[k];
-    const int first = std::max(0, -shift);
-    const int end = std::min(w, w - shift);
-    for (int x = first; x < end; ++x) dst[x] = dst[x] + weight * static_cast<float>(src[x + shift]);
-  }
+__attribute__((target("avx2"))) inline int gaussian_pad_u8_avx2(const std::uint8_t* src, int w, float* dst) {
+  int x = 0;
+  for (; x + 8 <= w; x += 8)
+    _mm256_storeu_ps(
+        dst + x, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(src + x)))));
+  return x;
 }
 
-// One row of the vertical pass from the `count` source rows inside the image (in tap order) and
-// their weights.
-inline void gaussian_row_vertical(const float* const* rows, const float* weights, int count, int w,
-                                  float* __restrict dst) {
+// Horizontal pass over pixels [0, n) from the padded row (mid = its first image pixel); returns
+// the first pixel it did not do.
+__attribute__((target("avx2"))) inline int gaussian_span_horizontal_avx2(const float* mid, const float* wc, int radius,
+                                                                         float* dst, int n) {
+  int x = 0;
+  for (; x + 16 <= n; x += 16) {
+    const float* p = mid + x;
+    const __m256 w0 = _mm256_set1_ps(wc[0]);
+    __m256 a0 = _mm256_mul_ps(w0, _mm256_loadu_ps(p));
+    __m256 a1 = _mm256_mul_ps(w0, _mm256_loadu_ps(p + 8));
+    for (int i = 1; i <= radius; ++i) {
+      const __m256 wi = _mm256_set1_ps(wc[i]);
+      a0 = _mm256_add_ps(a0, _mm256_mul_ps(wi, _mm256_add_ps(_mm256_loadu_ps(p - i), _mm256_loadu_ps(p + i))));
+      a1 = _mm256_add_ps(a1, _mm256_mul_ps(wi, _mm256_add_ps(_mm256_loadu_ps(p + 8 - i), _mm256_loadu_ps(p + 8 + i))));
+    }
+    _mm256_storeu_ps(dst + x, a0);
+    _mm256_storeu_ps(dst + x + 8, a1);
+  }
+  for (; x + 8 <= n; x += 8) {
+    const float* p = mid + x;
+    __m256 a = _mm256_mul_ps(_mm256_set1_ps(wc[0]), _mm256_loadu_ps(p));
+    for (int i = 1; i <= radius; ++i)
+      a = _mm256_add_ps(
+          a, _mm256_mul_ps(_mm256_set1_ps(wc[i]), _mm256_add_ps(_mm256_loadu_ps(p - i), _mm256_loadu_ps(p + i))));
+    _mm256_storeu_ps(dst + x, a);
+  }
+  return x;
+}
+
+__attribute__((target("avx512f"))) inline int gaussian_span_horizontal_avx512(const float* mid, const float* wc,
+                                                                              int radius, float* dst, int n) {
+  int x = 0;
+  for (; x + 32 <= n; x += 32) {
+    const float* p = mid + x;
+    const __m512 w0 = _mm512_set1_ps(wc[0]);
+    __m512 a0 = _mm512_mul_ps(w0, _mm512_loadu_ps(p));
+    __m512 a1 = _mm512_mul_ps(w0, _mm512_loadu_ps(p + 16));
+    for (int i = 1; i <= radius; ++i) {
+      const __m512 wi = _mm512_set1_ps(wc[i]);
+      a0 = _mm512_add_ps(a0, _mm512_mul_ps(wi, _mm512_add_ps(_mm512_loadu_ps(p - i), _mm512_loadu_ps(p + i))));
+      a1 =
+          _mm512_add_ps(a1, _mm512_mul_ps(wi, _mm512_add_ps(_mm512_loadu_ps(p + 16 - i), _mm512_loadu_ps(p + 16 + i))));
+    }
+    _mm512_storeu_ps(dst + x, a0);
+    _mm512_storeu_ps(dst + x + 16, a1);
+  }
+  for (; x + 16 <= n; x += 16) {
+    const float* p = mid + x;
+    __m512 a = _mm512_mul_ps(_mm512_set1_ps(wc[0]), _mm512_loadu_ps(p));
+    for (int i = 1; i <= radius; ++i)
+      a = _mm512_add_ps(
+          a, _mm512_mul_ps(_mm512_set1_ps(wc[i]), _mm512_add_ps(_mm512_loadu_ps(p - i), _mm512_loadu_ps(p + i))));
+    _mm512_storeu_ps(dst + x, a);
+  }
+  return x;
+}
+
+// Vertical pass over pixels [x0, n) (AVX2) or [0, n) (AVX-512) of one output row; rows[radius + i] is source row y + i
+// (a row of zeros where outside the image), wc the centre weight. Returns the first pixel it did not do.
+__attribute__((target("avx2"))) inline int gaussian_span_vertical_avx2(const float* const* rows, const float* wc,
+                                                                       int radius, float* dst, int x0, int n) {
+  const float* const* c = rows + radius;
+  int x = x0;
+  for (; x + 16 <= n; x += 16) {
+    const __m256 w0 = _mm256_set1_ps(wc[0]);
+    __m256 a0 = _mm256_mul_ps(w0, _mm256_loadu_ps(c[0] + x));
+    __m256 a1 = _mm256_mul_ps(w0, _mm256_loadu_ps(c[0] + x + 8));
+    for (int i = 1; i <= radius; ++i) {
+      const __m256 wi = _mm256_set1_ps(wc[i]);
+      const float* up = c[-i] + x;
+      const float* down = c[i] + x;
+      a0 = _mm256_add_ps(a0, _mm256_mul_ps(wi, _mm256_add_ps(_mm256_loadu_ps(up), _mm256_loadu_ps(down))));
+      a1 = _mm256_add_ps(a1, _mm256_mul_ps(wi, _mm256_add_ps(_mm256_loadu_ps(up + 8), _mm256_loadu_ps(down + 8))));
+    }
+    _mm256_storeu_ps(dst + x, a0);
+    _mm256_storeu_ps(dst + x + 8, a1);
+  }
+  for (; x + 8 <= n; x += 8) {
+    __m256 a = _mm256_mul_ps(_mm256_set1_ps(wc[0]), _mm256_loadu_ps(c[0] + x));
+    for (int i = 1; i <= radius; ++i)
+      a = _mm256_add_ps(a, _mm256_mul_ps(_mm256_set1_ps(wc[i]),
+                                         _mm256_add_ps(_mm256_loadu_ps(c[-i] + x), _mm256_loadu_ps(c[i] + x))));
+    _mm256_storeu_ps(dst + x, a);
+  }
+  return x;
+}
+
+__attribute__((target("avx512f"))) inline int gaussian_span_vertical_avx512(const float* const* rows, const float* wc,
+                                                                            int radius, float* dst, int n) {
+  const float* const* c = rows + radius;
+  int x = 0;
+  for (; x + 32 <= n; x += 32) {
+    const __m512 w0 = _mm512_set1_ps(wc[0]);
+    __m512 a0 = _mm512_mul_ps(w0, _mm512_loadu_ps(c[0] + x));
+    __m512 a1 = _mm512_mul_ps(w0, _mm512_loadu_ps(c[0] + x + 16));
+    for (int i = 1; i <= radius; ++i) {
+      const __m512 wi = _mm512_set1_ps(wc[i]);
+      const float* up = c[-i] + x;
+      const float* down = c[i] + x;
+      a0 = _mm512_add_ps(a0, _mm512_mul_ps(wi, _mm512_add_ps(_mm512_loadu_ps(up), _mm512_loadu_ps(down))));
+      a1 = _mm512_add_ps(a1, _mm512_mul_ps(wi, _mm512_add_ps(_mm512_loadu_ps(up + 16), _mm512_loadu_ps(down + 16))));
+    }
+    _mm512_storeu_ps(dst + x, a0);
+    _mm512_storeu_ps(dst + x + 16, a1);
+  }
+  for (; x + 16 <= n; x += 16) {
+    __m512 a = _mm512_mul_ps(_mm512_set1_ps(wc[0]), _mm512_loadu_ps(c[0] + x));
+    for (int i = 1; i <= radius; ++i)
+      a = _mm512_add_ps(a, _mm512_mul_ps(_mm512_set1_ps(wc[i]),
+                                         _mm512_add_ps(_mm512_loadu_ps(c[-i] + x), _mm512_loadu_ps(c[i] + x))));
+    _mm512_storeu_ps(dst + x, a);
+  }
+  return x;
+}
+#endif
+
+// padded[0, radius) = 0, padded[radius + x] = src[x] as float, then zeros up to radius + w + radius.
+template <typename T>
+void gaussian_pad_row(const T* src, int w, int radius, float* padded) {
+  std::fill(padded, padded + radius, 0.0f);
+  float* mid = padded + radius;
   int x = 0;
 #ifdef PARVIS_GAUSSIAN_AVX2
-  if (cpu_has_avx2()) {
-    for (x = gaussian_span_vertical_avx2(rows, weights, count, dst, w); x < w; ++x) {
-      float sum = 0.0f;
-      for (int k = 0; k < count; ++k) sum = sum + weights[k] * rows[k][x];
-      dst[x] = sum;
-    }
-    return;
+  if constexpr (sizeof(T) == 1) {
+    if (cpu_has_avx2()) x = gaussian_pad_u8_avx2(src, w, mid);
   }
 #endif
-  std::fill(dst, dst + w, 0.0f);
-  for (int k = 0; k < count; ++k) {
-    const float* __restrict src = rows[k];
-    const float weight = weights[k];
-    for (x = 0; x < w; ++x) dst[x] = dst[x] + weight * src[x];
+  for (; x < w; ++x) mid[x] = static_cast<float>(src[x]);
+  std::fill(mid + w, mid + w + radius, 0.0f);
+}
+
+// Horizontal pass of one padded row (mid = its first image pixel) into `w` floats.
+inline void gaussian_padded_horizontal(const float* mid, int w, const float* wc, int radius, float* __restrict dst) {
+  int x = 0;
+#ifdef PARVIS_GAUSSIAN_AVX2
+  if (cpu_has_avx512f()) x = gaussian_span_horizontal_avx512(mid, wc, radius, dst, w);
+  if (cpu_has_avx2()) x += gaussian_span_horizontal_avx2(mid + x, wc, radius, dst + x, w - x);
+#endif
+  for (; x < w; ++x) dst[x] = gaussian_fold_pixel(mid + x, wc, radius);
+}
+
+// One output row of the vertical pass (rows as for gaussian_span_vertical_avx2).
+inline void gaussian_row_vertical(const float* const* rows, const float* wc, int radius, int w, float* __restrict dst) {
+  int x = 0;
+#ifdef PARVIS_GAUSSIAN_AVX2
+  if (cpu_has_avx512f()) x = gaussian_span_vertical_avx512(rows, wc, radius, dst, w);
+  if (cpu_has_avx2()) x = gaussian_span_vertical_avx2(rows, wc, radius, dst, x, w);
+#endif
+  const float* const* c = rows + radius;
+  for (; x < w; ++x) {
+    float sum = wc[0] * c[0][x];
+    for (int i = 1; i <= radius; ++i) sum = sum + wc[i] * (c[-i][x] + c[i][x]);
+    dst[x] = sum;
   }
 }
 
-// Rows [y0, y1) of the horizontal pass: `in` (T = std::uint8_t or float) -> `out` (f32).
-template <typename T>
-void gaussian_rows_horizontal(const ConstHostView& in, const float* weights, int radius, const HostView& out, int y0,
-                              int y1) {
-  for (int y = y0; y < y1; ++y)
-    gaussian_row_horizontal<T>(in.row_as<const T>(y), in.width, weights, radius, out.row_as<float>(y));
-}
-
-// The one-pass body below keeps the source rows of an output row on the stack; wider vertical
-// kernels take the two-pass one.
-constexpr int max_fused_radius = 32;
-
-// The source rows of output row y inside an image of `height` rows, in tap order, with their
-// weights; returns how many. `row(sy)` gives row sy.
+// The source rows of output row y, in tap order, with `zeros` (at least a row of 0.0f) for the rows
+// outside an image of `height` rows. `row(sy)` gives row sy.
 template <typename RowOf>
-int gaussian_vertical_taps(int y, int height, const float* weights, int radius, const RowOf& row, const float** rows,
-                           float* row_weights) {
-  int count = 0;
+void gaussian_vertical_rows(int y, int height, int radius, const RowOf& row, const float* zeros, const float** rows) {
   for (int k = 0; k <= 2 * radius; ++k) {
     const int sy = y + k - radius;
-    if (sy < 0 || sy >= height) continue;
-    rows[count] = row(sy);
-    row_weights[count++] = weights[k];
-  }
-  return count;
-}
-
-// Rows [y0, y1) of the vertical pass: `in` (f32, the horizontal result) -> `out` (f32).
-inline void gaussian_rows_vertical(const ConstHostView& in, const float* weights, int radius, const HostView& out,
-                                   int y0, int y1) {
-  const int w = in.width;
-  if (radius <= max_fused_radius) {
-    const float* rows[2 * max_fused_radius + 1];
-    float row_weights[2 * max_fused_radius + 1];
-    const auto row = [&](int sy) { return in.row_as<const float>(sy); };
-    for (int y = y0; y < y1; ++y) {
-      const int count = gaussian_vertical_taps(y, in.height, weights, radius, row, rows, row_weights);
-      gaussian_row_vertical(rows, row_weights, count, w, out.row_as<float>(y));
-    }
-    return;
-  }
-  for (int y = y0; y < y1; ++y) {
-    float* __restrict dst = out.row_as<float>(y);
-    std::fill(dst, dst + w, 0.0f);
-    for (int k = 0; k <= 2 * radius; ++k) {
-      const int sy = y + k - radius;
-      if (sy < 0 || sy >= in.height) continue;
-      const float* __restrict src = in.row_as<const float>(sy);
-      const float weight = weights[k];
-      for (int x = 0; x < w; ++x) dst[x] = dst[x] + weight * src[x];
-    }
+    rows[k] = sy < 0 || sy >= height ? zeros : row(sy);
   }
 }
 
-// Ring rows are a whole number of 64-byte lines long, so that rows do not share cache lines.
+// Floats of scratch the bodies below need for an image `width` wide: a ring of 2 * radius_y + 1
+// horizontal rows (the fused body only), a row of zeros and a zero-padded float copy of an input row.
 inline std::size_t gaussian_ring_stride(int width) {
+  // Ring rows are a whole number of 64-byte lines long, so that rows do not share cache lines.
   return (static_cast<std::size_t>(width) + 15) / 16 * 16;
 }
-
-// Floats of scratch gaussian_rows_separable() needs: a ring of 2 * radius_y + 1 horizontal rows and
-// one zero-padded float copy of an input row.
 inline std::size_t gaussian_scratch_floats(int width, int radius_x, int radius_y) {
-  return static_cast<std::size_t>(2 * radius_y + 1) * gaussian_ring_stride(width) +
-         gaussian_ring_stride(width + 2 * radius_x + 8);
+  return static_cast<std::size_t>(2 * radius_y + 2) * gaussian_ring_stride(width) +
+         gaussian_padded_floats(width, radius_x);
 }
+
+// Rows [y0, y1) of the horizontal pass: `in` (T = std::uint8_t or float) -> `out` (f32); `scratch`
+// holds gaussian_padded_floats(in.width, radius) floats.
+template <typename T>
+void gaussian_rows_horizontal(const ConstHostView& in, const float* weights, int radius, const HostView& out, int y0,
+                              int y1, float* scratch) {
+  for (int y = y0; y < y1; ++y) {
+    gaussian_pad_row<T>(in.row_as<const T>(y), in.width, radius, scratch);
+    gaussian_padded_horizontal(scratch + radius, in.width, weights + radius, radius, out.row_as<float>(y));
+  }
+}
+
+// Rows [y0, y1) of the vertical pass: `in` (f32, the horizontal result) -> `out` (f32); `zeros`
+// holds in.width zeros.
+inline void gaussian_rows_vertical(const ConstHostView& in, const float* weights, int radius, const HostView& out,
+                                   int y0, int y1, const float* zeros) {
+  const float* rows[2 * 1024 + 1];
+  const auto row = [&](int sy) { return in.row_as<const float>(sy); };
+  for (int y = y0; y < y1; ++y) {
+    gaussian_vertical_rows(y, in.height, radius, row, zeros, rows);
+    gaussian_row_vertical(rows, weights + radius, radius, in.width, out.row_as<float>(y));
+  }
+}
+
+// The one-pass body below keeps a ring of 2 * radius_y + 1 rows; wider vertical kernels take the
+// two passes above.
+constexpr int max_fused_radius = 32;
 
 // Both passes for output rows [y0, y1) (radius_y <= max_fused_radius): each horizontal row is
 // computed into a ring of rows in `scratch` (gaussian_scratch_floats() floats) just before the first
 // output row that needs it, so the intermediate stays in cache instead of making a round trip
 // through memory. The rows a neighbouring range also needs are computed by both, into their own
-// rings. With AVX2 each input row is first copied as floats between radius_x zeros, so that every
-// pixel takes the vector loop without a conversion per tap; a tap outside the row then adds
-// w * 0 = +0, which leaves a sum unchanged (a sum that starts at +0 never becomes -0, and
-// x + (+0) = x otherwise, NaN included), so the bits are those of the two passes above.
+// rings, with the same bits.
 template <typename T>
 void gaussian_rows_separable(const ConstHostView& in, const float* weights_x, int radius_x, const float* weights_y,
                              int radius_y, const HostView& out, int y0, int y1, float* scratch) {
   const int w = in.width, h = in.height, slots = 2 * radius_y + 1;
   const std::size_t stride = gaussian_ring_stride(w);
   float* const ring = scratch;
-  float* const padded = scratch + static_cast<std::size_t>(slots) * stride;
+  float* const zeros = scratch + static_cast<std::size_t>(slots) * stride;
+  float* const padded = zeros + stride;
+  std::fill(zeros, zeros + w, 0.0f);
   const auto horizontal = [&](int sy, float* dst) {
-    const T* src = in.row_as<const T>(sy);
-#ifdef PARVIS_GAUSSIAN_AVX2
-    if (cpu_has_avx2()) {
-      const int n8 = (w + 7) / 8 * 8;
-      std::fill(padded, padded + radius_x, 0.0f);
-      for (int x = 0; x < w; ++x) padded[radius_x + x] = static_cast<float>(src[x]);
-      std::fill(padded + radius_x + w, padded + n8 + 2 * radius_x, 0.0f);
-      // Ring rows are at least n8 floats long, so the last step may write past the row's end.
-      gaussian_span_horizontal_avx2<float>(padded + radius_x, weights_x, radius_x, dst, 0, n8);
-      return;
-    }
-#endif
-    gaussian_row_horizontal<T>(src, w, weights_x, radius_x, dst);
+    gaussian_pad_row<T>(in.row_as<const T>(sy), w, radius_x, padded);
+    gaussian_padded_horizontal(padded + radius_x, w, weights_x + radius_x, radius_x, dst);
   };
   const auto slot = [&](int sy) { return ring + static_cast<std::size_t>(sy % slots) * stride; };
   const float* rows[2 * max_fused_radius + 1];
-  float row_weights[2 * max_fused_radius + 1];
   int next = std::max(0, y0 - radius_y);  // the first horizontal row not yet in the ring
   for (int y = y0; y < y1; ++y) {
     // The ring holds rows [next - slots, next), which covers y - radius_y .. y + radius_y.
     for (const int last = std::min(h - 1, y + radius_y); next <= last; ++next) horizontal(next, slot(next));
-    const int count = gaussian_vertical_taps(
-        y, h, weights_y, radius_y, [&](int sy) { return static_cast<const float*>(slot(sy)); }, rows, row_weights);
-    gaussian_row_vertical(rows, row_weights, count, w, out.row_as<float>(y));
+    gaussian_vertical_rows(
+        y, h, radius_y, [&](int sy) { return static_cast<const float*>(slot(sy)); }, zeros, rows);
+    gaussian_row_vertical(rows, weights_y + radius_y, radius_y, w, out.row_as<float>(y));
   }
 }
 
