@@ -181,10 +181,14 @@ TEST(GaussianAcrossBackends, IdenticalBits) {
   std::mt19937 rng(47);
   for (const PixelFormat f : {PixelFormat::f32, PixelFormat::u8}) {
     const HostImage img = random_image(203, 161, f, rng);
-    std::vector<std::vector<float>> results;
-    for (const auto& backend : parvis_test::test_backends())
-      results.push_back(filter(parvis_test::executor_for(backend), img.view(), 2.0, 1.0));
-    for (const auto& r : results) EXPECT_EQ(r, results.front());
+    // The paper's sigmas (one fused pass on the CPU) and a vertical radius of 36 > max_fused_radius
+    // (two passes through the intermediate image), both with border pixels on every side.
+    for (const auto& [sx, sy] : std::vector<std::pair<double, double>>{{2.0, 1.0}, {0.7, 12.0}}) {
+      std::vector<std::vector<float>> results;
+      for (const auto& backend : parvis_test::test_backends())
+        results.push_back(filter(parvis_test::executor_for(backend), img.view(), sx, sy));
+      for (const auto& r : results) EXPECT_EQ(r, results.front()) << sx << "," << sy;
+    }
   }
 }
 
