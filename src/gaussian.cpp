@@ -115,7 +115,7 @@ void GaussianPlan::run(const Executor& executor, const Image& in, const Image& o
       cpu.parallel_rows(
           src.height,
           [&](int y0, int y1) {
-            float* padded = scratch(cpu::gaussian_padded_floats(src.width, rx));
+            float* padded = scratch(cpu::gaussian_padded_floats(src.width, rx) + 16);
             if (input_u8)
               cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1, padded);
             else

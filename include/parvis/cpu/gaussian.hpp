@@ -33,9 +33,15 @@ inline bool cpu_has_avx512f() {
 }
 #endif
 
-// Floats of a zero-padded row: radius zeros, w values, radius zeros, rounded up to 16 floats.
+// A zero-padded row: gaussian_pad_lead(radius) zeros (a whole number of 16 floats, at least radius),
+// the w values, then zeros up to gaussian_padded_floats(); so a vector of 16 at any 16-aligned pixel
+// has the vectors before and after it readable, and a 64-byte-aligned buffer gives aligned ones.
+inline int gaussian_pad_lead(int radius) {
+  return (radius + 15) / 16 * 16;
+}
 inline std::size_t gaussian_padded_floats(int width, int radius) {
-  return (static_cast<std::size_t>(width) + 2 * static_cast<std::size_t>(radius) + 15) / 16 * 16;
+  return static_cast<std::size_t>(gaussian_pad_lead(radius)) * 2 + (static_cast<std::size_t>(width) + 15) / 16 * 16 +
+         16;
 }
 
 // Scalar horizontal pixel from the padded row (p points at the centre; wc at the centre weight).
@@ -111,6 +117,63 @@ __attribute__((target("avx512f"))) inline int gaussian_span_horizontal_avx512(co
   return x;
 }
 
+// The AVX-512 horizontal pass for a radius R <= 16 known at compile time: a pixel's neighbours come
+// from the vectors of 16 before, at and after it through lane shifts (valignd) rather than from
+// unaligned loads, most of which would cross a cache line. The same products and sums per lane.
+// (The masked form with a full mask: the plain one trips a false -Wmaybe-uninitialized in GCC 12.)
+template <int I, int R>
+__attribute__((target("avx512f"))) inline __m512 gaussian_fold_steps_avx512(__m512 sum, __m512i before, __m512i at,
+                                                                            __m512i after, const float* wc) {
+  if constexpr (I > R) {
+    return sum;
+  } else {
+    const __m512 left = _mm512_castsi512_ps(_mm512_mask_alignr_epi32(at, 0xFFFF, at, before, 16 - I));
+    const __m512 right = _mm512_castsi512_ps(_mm512_mask_alignr_epi32(at, 0xFFFF, after, at, I));
+    sum = _mm512_add_ps(sum, _mm512_mul_ps(_mm512_set1_ps(wc[I]), _mm512_add_ps(left, right)));
+    return gaussian_fold_steps_avx512<I + 1, R>(sum, before, at, after, wc);
+  }
+}
+
+template <int R>
+__attribute__((target("avx512f"))) int gaussian_shift_horizontal_avx512(const float* mid, const float* wc, float* dst,
+                                                                        int n) {
+  int x = 0;
+  for (; x + 16 <= n; x += 16) {
+    const float* p = mid + x;
+    const __m512 at = _mm512_loadu_ps(p);
+    const __m512 sum = gaussian_fold_steps_avx512<1, R>(
+        _mm512_mul_ps(_mm512_set1_ps(wc[0]), at), _mm512_castps_si512(_mm512_loadu_ps(p - 16)), _mm512_castps_si512(at),
+        _mm512_castps_si512(_mm512_loadu_ps(p + 16)), wc);
+    _mm512_storeu_ps(dst + x, sum);
+  }
+  return x;
+}
+
+// Pixels [0, n) of a padded row (16 readable floats either side of every vector); returns the first
+// pixel not done, 0 for a radius without a compiled shift body.
+inline int gaussian_shift_horizontal(const float* mid, const float* wc, int radius, float* dst, int n) {
+  switch (radius) {
+#define PARVIS_GAUSSIAN_SHIFT_CASE(r) \
+  case r:                             \
+    return gaussian_shift_horizontal_avx512<r>(mid, wc, dst, n);
+    PARVIS_GAUSSIAN_SHIFT_CASE(1)
+    PARVIS_GAUSSIAN_SHIFT_CASE(2)
+    PARVIS_GAUSSIAN_SHIFT_CASE(3)
+    PARVIS_GAUSSIAN_SHIFT_CASE(4)
+    PARVIS_GAUSSIAN_SHIFT_CASE(5)
+    PARVIS_GAUSSIAN_SHIFT_CASE(6)
+    PARVIS_GAUSSIAN_SHIFT_CASE(7)
+    PARVIS_GAUSSIAN_SHIFT_CASE(8)
+    PARVIS_GAUSSIAN_SHIFT_CASE(9)
+    PARVIS_GAUSSIAN_SHIFT_CASE(10)
+    PARVIS_GAUSSIAN_SHIFT_CASE(11)
+    PARVIS_GAUSSIAN_SHIFT_CASE(12)
+#undef PARVIS_GAUSSIAN_SHIFT_CASE
+    default:
+      return 0;
+  }
+}
+
 // Vertical pass over pixels [x0, n) (AVX2) or [0, n) (AVX-512) of one output row; rows[radius + i] is source row y + i
 // (a row of zeros where outside the image), wc the centre weight. Returns the first pixel it did not do.
 __attribute__((target("avx2"))) inline int gaussian_span_vertical_avx2(const float* const* rows, const float* wc,
@@ -170,11 +233,12 @@ __attribute__((target("avx512f"))) inline int gaussian_span_vertical_avx512(cons
 }
 #endif
 
-// padded[0, radius) = 0, padded[radius + x] = src[x] as float, then zeros up to radius + w + radius.
+// The padded row of `src` (gaussian_padded_floats(w, radius) floats); returns its first image pixel.
 template <typename T>
-void gaussian_pad_row(const T* src, int w, int radius, float* padded) {
-  std::fill(padded, padded + radius, 0.0f);
-  float* mid = padded + radius;
+float* gaussian_pad_row(const T* src, int w, int radius, float* padded) {
+  const int lead = gaussian_pad_lead(radius);
+  std::fill(padded, padded + lead, 0.0f);
+  float* mid = padded + lead;
   int x = 0;
 #ifdef PARVIS_GAUSSIAN_AVX2
   if constexpr (sizeof(T) == 1) {
@@ -182,14 +246,18 @@ void gaussian_pad_row(const T* src, int w, int radius, float* padded) {
   }
 #endif
   for (; x < w; ++x) mid[x] = static_cast<float>(src[x]);
-  std::fill(mid + w, mid + w + radius, 0.0f);
+  std::fill(mid + w, padded + gaussian_padded_floats(w, radius), 0.0f);
+  return mid;
 }
 
 // Horizontal pass of one padded row (mid = its first image pixel) into `w` floats.
 inline void gaussian_padded_horizontal(const float* mid, int w, const float* wc, int radius, float* __restrict dst) {
   int x = 0;
 #ifdef PARVIS_GAUSSIAN_AVX2
-  if (cpu_has_avx512f()) x = gaussian_span_horizontal_avx512(mid, wc, radius, dst, w);
+  if (cpu_has_avx512f()) {
+    x = gaussian_shift_horizontal(mid, wc, radius, dst, w);
+    if (x == 0) x = gaussian_span_horizontal_avx512(mid, wc, radius, dst, w);
+  }
   if (cpu_has_avx2()) x += gaussian_span_horizontal_avx2(mid + x, wc, radius, dst + x, w - x);
 #endif
   for (; x < w; ++x) dst[x] = gaussian_fold_pixel(mid + x, wc, radius);
@@ -226,19 +294,23 @@ inline std::size_t gaussian_ring_stride(int width) {
   // Ring rows are a whole number of 64-byte lines long, so that rows do not share cache lines.
   return (static_cast<std::size_t>(width) + 15) / 16 * 16;
 }
+// (The 16 more floats let the bodies start their scratch at a 64-byte boundary.)
 inline std::size_t gaussian_scratch_floats(int width, int radius_x, int radius_y) {
   return static_cast<std::size_t>(2 * radius_y + 2) * gaussian_ring_stride(width) +
-         gaussian_padded_floats(width, radius_x);
+         gaussian_padded_floats(width, radius_x) + 16;
+}
+inline float* gaussian_align64(float* p) {
+  return p + (16 - reinterpret_cast<std::uintptr_t>(p) / sizeof(float) % 16) % 16;
 }
 
 // Rows [y0, y1) of the horizontal pass: `in` (T = std::uint8_t or float) -> `out` (f32); `scratch`
-// holds gaussian_padded_floats(in.width, radius) floats.
+// holds gaussian_padded_floats(in.width, radius) + 16 floats.
 template <typename T>
 void gaussian_rows_horizontal(const ConstHostView& in, const float* weights, int radius, const HostView& out, int y0,
                               int y1, float* scratch) {
   for (int y = y0; y < y1; ++y) {
-    gaussian_pad_row<T>(in.row_as<const T>(y), in.width, radius, scratch);
-    gaussian_padded_horizontal(scratch + radius, in.width, weights + radius, radius, out.row_as<float>(y));
+    const float* mid = gaussian_pad_row<T>(in.row_as<const T>(y), in.width, radius, gaussian_align64(scratch));
+    gaussian_padded_horizontal(mid, in.width, weights + radius, radius, out.row_as<float>(y));
   }
 }
 
@@ -268,13 +340,13 @@ void gaussian_rows_separable(const ConstHostView& in, const float* weights_x, in
                              int radius_y, const HostView& out, int y0, int y1, float* scratch) {
   const int w = in.width, h = in.height, slots = 2 * radius_y + 1;
   const std::size_t stride = gaussian_ring_stride(w);
-  float* const ring = scratch;
-  float* const zeros = scratch + static_cast<std::size_t>(slots) * stride;
+  float* const ring = gaussian_align64(scratch);
+  float* const zeros = ring + static_cast<std::size_t>(slots) * stride;
   float* const padded = zeros + stride;
   std::fill(zeros, zeros + w, 0.0f);
   const auto horizontal = [&](int sy, float* dst) {
-    gaussian_pad_row<T>(in.row_as<const T>(sy), w, radius_x, padded);
-    gaussian_padded_horizontal(padded + radius_x, w, weights_x + radius_x, radius_x, dst);
+    const float* mid = gaussian_pad_row<T>(in.row_as<const T>(sy), w, radius_x, padded);
+    gaussian_padded_horizontal(mid, w, weights_x + radius_x, radius_x, dst);
   };
   const auto slot = [&](int sy) { return ring + static_cast<std::size_t>(sy % slots) * stride; };
   const float* rows[2 * max_fused_radius + 1];
