@@ -181,9 +181,11 @@ TEST(GaussianAcrossBackends, IdenticalBits) {
   std::mt19937 rng(47);
   for (const PixelFormat f : {PixelFormat::f32, PixelFormat::u8}) {
     const HostImage img = random_image(203, 161, f, rng);
-    // The paper's sigmas (one fused pass on the CPU) and a vertical radius of 36 > max_fused_radius
-    // (two passes through the intermediate image), both with border pixels on every side.
-    for (const auto& [sx, sy] : std::vector<std::pair<double, double>>{{2.0, 1.0}, {0.7, 12.0}}) {
+    // The paper's sigmas (one fused pass on the CPU), a vertical radius of 36 > max_fused_radius
+    // (two passes through the intermediate image) and a horizontal radius of 15 (beyond the CPU's
+    // lane-shift bodies), all with border pixels on every side; 203 = 12 x 16 + 8 + 3 pixels also
+    // takes the AVX-512, AVX2 and scalar loops in one row.
+    for (const auto& [sx, sy] : std::vector<std::pair<double, double>>{{2.0, 1.0}, {0.7, 12.0}, {5.0, 0.5}}) {
       std::vector<std::vector<float>> results;
       for (const auto& backend : parvis_test::test_backends())
         results.push_back(filter(parvis_test::executor_for(backend), img.view(), sx, sy));
