@@ -341,7 +341,7 @@ void Registration::submit(const Image& depth, const Image& colour, const DeviceL
                                           colour, table = segment_table] {
         cpu.parallel_chunks(ch, bands, [&](int, int r0, int r1) {
           // The pool thread's own slot of band rows; a band runs on one thread from start to end.
-          const int slot = tbb::this_task_arena::current_thread_index();
+          const int slot = detail::CpuBackend::thread_slot();
           const int slot_rows = zbuffer_band_rows + 2 * cpu::occlusion_pad_rows;
           if (slot < 0 || (slot + 1) * slot_rows > scratch.height)
             detail::throw_error("Registration::run: internal: pool thread slot " + std::to_string(slot) +

@@ -7,6 +7,7 @@
 // mask against lut_segment on the registered colour.
 #include <opencv2/calib3d.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -644,6 +645,37 @@ TEST(RegistrationAcrossBackends, AgreeOnRandomFrames) {
     }
     EXPECT_LE(differ * 10000, valid * 10) << model_name(model);
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Per-thread z-buffer bands must work whatever the pool size, including one thread (whose loops
+// run inline on the submission thread).
+TEST(RegistrationThreads, EveryPoolSizeGivesTheSameFrame) {
+  const parvis::CameraModel model = parvis::CameraModel::kinect_v2_default();
+  std::vector<std::vector<std::uint8_t>> frames;
+  std::mt19937 rng(5);
+  std::vector<float> depth(512 * 424);
+  for (auto& z : depth) z = std::uniform_real_distribution<float>(400.0f, 4700.0f)(rng);
+  std::vector<std::uint8_t> colour(1920 * 1080 * 3);
+  for (auto& c : colour) c = static_cast<std::uint8_t>(rng());
+  for (int threads : {1, 2, 3}) {
+    const parvis::Executor ex = parvis::Executor::cpu(threads);
+    parvis::RegistrationOptions o;
+    o.colour_format = parvis::PixelFormat::bgr8;
+    parvis::Registration reg(ex, model, o);
+    reg.run(ex.upload(parvis::ConstHostView{reinterpret_cast<const std::uint8_t*>(depth.data()), 512, 424, 512 * 4,
+                                            parvis::PixelFormat::f32}),
+            ex.upload(parvis::ConstHostView{colour.data(), 1920, 1080, 1920 * 3, parvis::PixelFormat::bgr8}));
+    std::vector<std::uint8_t> out(512 * 424 * 3);
+    ex.download(reg.registered_colour(), parvis::HostView{out.data(), 512, 424, 512 * 3, parvis::PixelFormat::bgr8});
+    frames.push_back(out);
+  }
+  EXPECT_EQ(frames[0], frames[1]);
+  EXPECT_EQ(frames[0], frames[2]);
+  EXPECT_GT(std::count_if(frames[0].begin(), frames[0].end(), [](std::uint8_t b) { return b != 0; }), 100000);
 }
 
 }  // namespace

@@ -47,6 +47,14 @@ class CpuBackend final : public BackendImpl {
 
   int threads() const { return threads_; }
 
+  // The index of the calling thread among this executor's pool threads, for per-thread scratch.
+  // Loops that run inline (one thread, small work) run on the submission thread outside the arena,
+  // alone, so they take slot 0.
+  static int thread_slot() {
+    const int index = tbb::this_task_arena::current_thread_index();
+    return index < 0 ? 0 : index;
+  }
+
   // Queues `task` behind earlier submissions. A task that throws is reported by finish().
   template <typename F>
   void submit(const char* stage, F&& task) {
