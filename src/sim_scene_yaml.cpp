@@ -258,13 +258,17 @@ Scene scene_from_yaml(const std::string& text) {
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {
+    // cv::Exception, but OpenCV's parser also lets std::length_error escape (an empty key in a
+    // flow map: "{ : 0 }"), found by fuzz_scene_yaml.
     parvis::detail::throw_error(std::string("sim scene: the text is not valid YAML (") + e.what() + ")");
   }
   if (!fs.isOpened()) parvis::detail::throw_error("sim scene: the text is not valid YAML");
   try {
     return read_scene(fs.root());
-  } catch (const cv::Exception& e) {
+  } catch (const parvis::Error&) {
+    throw;
+  } catch (const std::exception& e) {
     parvis::detail::throw_error(std::string("sim scene: unreadable value (") + e.what() + ")");
   }
 }

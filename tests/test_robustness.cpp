@@ -908,6 +908,8 @@ TEST(RobustnessSceneFile, CorruptTextIsRefused) {
       std::string("%YAML:1.0\n---\nformat: parvis-sim-scene\n\0\0\0version: 1\n", 50),
       "%YAML:1.0\n---\n&a [*a]\n",
       "%YAML:1.0\n---\nobjects: !!binary |\n  AAAA\n",
+      // Found by fuzz_scene_yaml: an empty key in a flow map made OpenCV throw std::length_error.
+      "%YAML:1.0\n---\nformat: parvis-sim-scene\nversion: 1\ncamera_mount: { : 0x, y: 0 }\n",
   };
   for (const std::string& text : inputs) {
     SCOPED_TRACE(testing::PrintToString(text.substr(0, 60)));
