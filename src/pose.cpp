@@ -11,9 +11,9 @@ Eigen::Isometry3f robot_from_camera(float x, float y, float height, float yaw, f
   const char* fn = "robot_from_camera";
   const std::pair<const char*, float> arguments[] = {{"x", x},     {"y", y},         {"height", height},
                                                      {"yaw", yaw}, {"pitch", pitch}, {"roll", roll}};
-  for (const auto& [name, value] : arguments)
-    detail::require(std::isfinite(value), fn, name,
-                    [&] { return std::string("must be finite, got " + std::to_string(value)); });
+  for (const auto& argument : arguments)
+    detail::require(std::isfinite(argument.second), fn, argument.first,
+                    [&] { return "must be finite, got " + std::to_string(argument.second); });
 
   // Columns: where the camera's X, Y and Z axes point in the robot frame with zero angles.
   Eigen::Matrix3f optical_to_robot;
