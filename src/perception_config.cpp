@@ -103,17 +103,7 @@ void read_obstacles(ConfigReader r, ObstacleDetectorConfig& o) {
   validate_grid(g, "PerceptionConfig obstacles");
 }
 
-}  // namespace
-
-PerceptionConfig PerceptionConfig::parse(const std::string& text, const std::string& source) {
-  cv::FileStorage storage;
-  try {
-    storage.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-  } catch (const cv::Exception& e) {
-    detail::throw_error(source + ": not valid YAML or JSON: " + e.msg);
-  }
-  require(storage.isOpened(), source.c_str(), "text", "is not valid YAML or JSON");
-  PerceptionConfig config;
+void read_all(const cv::FileStorage& storage, const std::string& source, PerceptionConfig& config) {
   ConfigReader top(storage.root(), source);
   read_registration(ConfigReader(top.child("registration"), top.where("registration")), config.registration);
   read_ball(ConfigReader(top.child("ball"), top.where("ball")), config);
@@ -124,6 +114,27 @@ PerceptionConfig PerceptionConfig::parse(const std::string& text, const std::str
   top.number("field_width_mm", config.field_width_mm, 0, 1e6);
   top.number("field_margin_mm", config.field_margin_mm, 0, 1e6);
   top.reject_unknown_keys();
+}
+
+}  // namespace
+
+PerceptionConfig PerceptionConfig::parse(const std::string& text, const std::string& source) {
+  cv::FileStorage storage;
+  try {
+    storage.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  } catch (const std::exception& e) {
+    // cv::Exception, and std::length_error that OpenCV's parser lets escape on some malformed maps.
+    detail::throw_error(source + ": not valid YAML or JSON: " + e.what());
+  }
+  require(storage.isOpened(), source.c_str(), "text", "is not valid YAML or JSON");
+  PerceptionConfig config;
+  try {
+    read_all(storage, source, config);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    detail::throw_error(source + ": unreadable value (" + e.what() + ")");
+  }
   return config;
 }
 
