@@ -60,7 +60,8 @@ void compare(int w, int h, unsigned seed, bool with_lut) {
     y_c[i] = pick(rng) < 5 ? -1 : row(rng);
     map_x[i] = mx(rng);
   }
-  HostImage depth(w, h, sizeof(Depth) == 2 ? PixelFormat::u16 : PixelFormat::f32, 6);
+  // Padding 8: a padded stride that keeps float rows 4-byte aligned, as the public API demands.
+  HostImage depth(w, h, sizeof(Depth) == 2 ? PixelFormat::u16 : PixelFormat::f32, 8);
   std::uniform_real_distribution<float> z(0.0f, 5000.0f);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
