@@ -86,7 +86,7 @@ run_tsan() {
   # OpenCL stays out: PoCL's pthreads and its LLVM JIT are not instrumented (docs/robustness.md).
   # The memory tests skip themselves (no operator new replacement under sanitizers).
   timed "tsan tests" "$dir/tests/parvis_tests" \
-    --gtest_filter='-*/opencl:*OpenCl*:*AcrossBackends*:ConcurrencyBackends.*:ExecutorSelection.OpenCl*:ExecutorSelection.WarmUp*:*RealData*:Sim*:Concurrency.ThreadsWithTheirOwnExecutors*'
+    --gtest_filter='-*/opencl:*OpenCl*:*AcrossBackends*:ConcurrencyBackends.*:ExecutorSelection.OpenCl*:ExecutorSelection.WarmUp*:*RealData*:SimNoise.*:PaperExperiments.*'
 }
 
 run_fuzz() {

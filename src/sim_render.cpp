@@ -10,6 +10,7 @@
 #include <tbb/task_arena.h>
 
 #include "parvis/error.hpp"
+#include "cpu/tsan_annotations.hpp"
 #include "parvis/sim/renderer.hpp"
 #include "sim_geometry.hpp"
 
@@ -93,10 +94,18 @@ struct Renderer::Impl {
 
   template <typename Body>
   void parallel_rows(int rows, const Body& body) const {
+    // The same fork/join annotations as CpuBackend's loops, for the same reason (see the header).
+    char fork = 0, join = 0;
+    PARVIS_TSAN_RELEASE(&fork);
     arena->execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, rows, 4),
-                        [&](const tbb::blocked_range<int>& r) { body(r.begin(), r.end()); });
+      PARVIS_TSAN_ACQUIRE(&fork);
+      tbb::parallel_for(tbb::blocked_range<int>(0, rows, 4), [&](const tbb::blocked_range<int>& r) {
+        PARVIS_TSAN_ACQUIRE(&fork);
+        body(r.begin(), r.end());
+        PARVIS_TSAN_RELEASE(&join);
+      });
     });
+    PARVIS_TSAN_ACQUIRE(&join);
   }
 };
 
