@@ -75,7 +75,10 @@ run_asan() {
   build_asan
   echo "robustness: test suite under ASan + UBSan"
   # ctest runs each test in its own process, so a finding names its test.
-  (cd "$asan_dir" && timed "asan tests" ctest --output-on-failure -j "$jobs" --timeout 600)
+  # PaperExperiments and SimNoise are statistics over many rendered frames through code the other
+  # simulator and perception tests run once each; under ASan they took 3 of CI's minutes.
+  (cd "$asan_dir" && timed "asan tests" ctest --output-on-failure -j "$jobs" --timeout 600 \
+    -E '^(PaperExperiments|SimNoise)\.')
 }
 
 run_tsan() {

@@ -9,6 +9,9 @@ add_executable(parvis_tests backends.cpp ${PARVIS_TEST_SOURCES})
 find_package(OpenCV QUIET COMPONENTS calib3d)
 target_link_libraries(parvis_tests PRIVATE parvis::parvis GTest::gtest GTest::gtest_main parvis_warnings opencv_calib3d)
 target_include_directories(parvis_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/oracles)
+# Parsing GTest, OpenCV and Eigen took most of each test file's ~5 s compile; parse them once.
+target_precompile_headers(parvis_tests PRIVATE <gtest/gtest.h> <opencv2/core.hpp> <opencv2/imgproc.hpp>
+                          <Eigen/Geometry> <random> <vector> <string>)
 if(PARVIS_WITH_OPENCL)
   # White-box tests of the OpenCL glue read the private headers of src/.
   target_sources(parvis_tests PRIVATE ${PARVIS_OPENCL_TEST_SOURCES})
