@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "backend_impl.hpp"
@@ -83,39 +84,45 @@ void GaussianPlan::run(const Executor& executor, const Image& in, const Image& o
 
   if (executor.backend() == Backend::cpu) {
     auto& cpu = detail::cpu_backend(executor);
+    // One row of scratch per pool thread, owned by the plan (not thread_local: a pool's threads
+    // may outlive it, and a plan's buffers should go when it goes): the fused pass's ring of
+    // rows, or the wide kernels' padded row and row of zeros.
+    const std::size_t needed =
+        std::max({cpu::gaussian_scratch_floats(in.width(), rx, ry), cpu::gaussian_padded_floats(in.width(), rx) + 16,
+                  static_cast<std::size_t>(in.width())});
+    const std::size_t floats = (needed + 15) / 16 * 16;  // whole 64-byte lines keep every row aligned
+    if (fresh || scratch_.width() < static_cast<int>(floats))
+      scratch_ = executor.allocate(static_cast<int>(floats), cpu.threads(), PixelFormat::f32);
     const ConstHostView src = as_const(detail::cpu_view(in));
     const HostView mid = detail::cpu_view(intermediate_);
     const HostView dst = detail::cpu_view(out);
+    const HostView scratch_rows = detail::cpu_view(scratch_);
     cpu.submit("gaussian", [&cpu, src, mid, dst, rx, ry, input_u8, wx = weights_x_, wy = weights_y_, in, out,
-                            keep = intermediate_] {
+                            keep = intermediate_, keep_scratch = scratch_, scratch_rows] {
+      const auto scratch = [&scratch_rows] {
+        const int slot = detail::CpuBackend::thread_slot();
+        if (slot >= scratch_rows.height)
+          detail::throw_error("GaussianPlan::run: internal: pool thread slot " + std::to_string(slot) +
+                              " has no scratch row");
+        return reinterpret_cast<float*>(scratch_rows.row(slot));
+      };
       if (ry <= cpu::max_fused_radius) {
         cpu.parallel_rows(
             src.height,
             [&](int y0, int y1) {
-              // Each thread's ring is allocated on its first use at a size and reused for every frame.
-              thread_local std::vector<float> ring;
-              const std::size_t floats = cpu::gaussian_scratch_floats(src.width, rx, ry);
-              if (ring.size() < floats) ring.resize(floats);
               if (input_u8)
-                cpu::gaussian_rows_separable<std::uint8_t>(src, wx->data(), rx, wy->data(), ry, dst, y0, y1,
-                                                           ring.data());
+                cpu::gaussian_rows_separable<std::uint8_t>(src, wx->data(), rx, wy->data(), ry, dst, y0, y1, scratch());
               else
-                cpu::gaussian_rows_separable<float>(src, wx->data(), rx, wy->data(), ry, dst, y0, y1, ring.data());
+                cpu::gaussian_rows_separable<float>(src, wx->data(), rx, wy->data(), ry, dst, y0, y1, scratch());
             },
             detail::pixels(src));
         return;
       }
-      // Wide vertical kernels: two passes through the intermediate image, each thread with its own
-      // padded row and row of zeros (allocated on first use at a size, then reused).
-      const auto scratch = [](std::size_t floats) {
-        thread_local std::vector<float> buffer;
-        if (buffer.size() < floats) buffer.resize(floats);
-        return buffer.data();
-      };
+      // Wide vertical kernels: two passes through the intermediate image.
       cpu.parallel_rows(
           src.height,
           [&](int y0, int y1) {
-            float* padded = scratch(cpu::gaussian_padded_floats(src.width, rx) + 16);
+            float* padded = scratch();
             if (input_u8)
               cpu::gaussian_rows_horizontal<std::uint8_t>(src, wx->data(), rx, mid, y0, y1, padded);
             else
@@ -125,7 +132,7 @@ void GaussianPlan::run(const Executor& executor, const Image& in, const Image& o
       cpu.parallel_rows(
           src.height,
           [&](int y0, int y1) {
-            float* zeros = scratch(static_cast<std::size_t>(src.width));
+            float* zeros = scratch();
             std::fill(zeros, zeros + src.width, 0.0f);
             cpu::gaussian_rows_vertical(as_const(mid), wy->data(), ry, dst, y0, y1, zeros);
           },

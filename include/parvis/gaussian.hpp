@@ -44,6 +44,7 @@ class GaussianPlan {
   const void* owner_ = nullptr;
   Image intermediate_;
   Image device_weights_x_, device_weights_y_;  // OpenCL only
+  Image scratch_;                              // CPU only: a row of floats per pool thread
 };
 
 // One-off convenience: builds a plan per call (allocates), so per-frame code keeps a GaussianPlan.
