@@ -53,7 +53,8 @@ cmake -S "$root/tests/downstream" -B "$build/downstream-installed" -DCMAKE_PREFI
 cmake --build "$build/downstream-installed" -j "$jobs" > /dev/null
 "$build/downstream-installed/downstream"
 echo "quickstart: downstream project with parvis as a subdirectory"
-cmake -S "$root/tests/downstream" -B "$build/downstream-subdir" -DPARVIS_SOURCE_DIR="$root" > /dev/null
+# A Debug build: this proves the CMake integration, and compiles in 20 s less than Release.
+cmake -S "$root/tests/downstream" -B "$build/downstream-subdir" -DCMAKE_BUILD_TYPE=Debug -DPARVIS_SOURCE_DIR="$root" > /dev/null
 cmake --build "$build/downstream-subdir" -j "$jobs" > /dev/null
 "$build/downstream-subdir/downstream"
 

@@ -2,7 +2,8 @@
 # Sanitizers and fuzzing (docs/robustness.md). Installs clang and its sanitizer runtimes when they
 # are missing, then
 #   asan: the whole test suite (OpenCL on PoCL included) under AddressSanitizer + UBSan, leaks on;
-#   tsan: the CPU tests (thread pool, every kernel, the concurrency tests) under ThreadSanitizer;
+#   tsan: the CPU tests (thread pool, every kernel, the concurrency tests) under ThreadSanitizer,
+#         in a build without OpenCL;
 #   fuzz: every tests/fuzz/fuzz_* harness for PARVIS_FUZZ_SECONDS (default 30) on a copy of its corpus.
 # Any finding fails the script. Usage: bash .ci/robustness.sh [asan] [tsan] [fuzz] (default: all).
 #
@@ -74,11 +75,32 @@ build_asan() {
 run_asan() {
   build_asan
   echo "robustness: test suite under ASan + UBSan"
-  # ctest runs each test in its own process, so a finding names its test.
+  # One process per core, each a GTest shard: a process per test cost 0.3 s of start-up each under
+  # ASan, and one long process also lets LeakSanitizer see what outlives a single test. A finding
+  # follows the "[ RUN ]" line of its test in the shard's log.
   # PaperExperiments and SimNoise are statistics over many rendered frames through code the other
   # simulator and perception tests run once each; under ASan they took 3 of CI's minutes.
-  (cd "$asan_dir" && timed "asan tests" ctest --output-on-failure -j "$jobs" --timeout 600 \
-    -E '^(PaperExperiments|SimNoise)\.')
+  local t0=$SECONDS logs pids=() failed=0 shard
+  logs="$(mktemp -d)"
+  for ((shard = 0; shard < jobs; shard++)); do
+    GTEST_TOTAL_SHARDS="$jobs" GTEST_SHARD_INDEX="$shard" "$asan_dir/tests/parvis_tests" \
+      --gtest_filter='-PaperExperiments.*:SimNoise.*' > "$logs/shard$shard.log" 2>&1 &
+    pids+=($!)
+  done
+  for ((shard = 0; shard < jobs; shard++)); do
+    if wait "${pids[$shard]}"; then
+      grep -E '^\[  PASSED  \]|^\[  SKIPPED \] [0-9]' "$logs/shard$shard.log" | sed "s/^/robustness: shard $shard: /"
+    else
+      echo "robustness: ASan shard $shard FAILED; the end of its log:" >&2
+      tail -n 80 "$logs/shard$shard.log" >&2
+      failed=1
+    fi
+  done
+  rm -rf "$logs"
+  ((failed)) && exit 1
+  # The tests that are not GTest cases (the oracles' self-checks).
+  (cd "$asan_dir" && ctest --output-on-failure -j "$jobs" -R 'OracleSelfTest$')
+  echo "robustness: asan tests took $((SECONDS - t0)) s"
 }
 
 run_tsan() {
@@ -86,10 +108,10 @@ run_tsan() {
   configure "$dir" --preset tsan
   timed "tsan build" cmake --build "$dir" -j "$jobs" --target parvis_tests
   echo "robustness: CPU tests under ThreadSanitizer"
-  # OpenCL stays out: PoCL's pthreads and its LLVM JIT are not instrumented (docs/robustness.md).
+  # The tsan preset builds without OpenCL: PoCL's pthreads and its LLVM JIT are not instrumented
+  # (docs/robustness.md). So CI also builds and tests PARVIS_WITH_OPENCL=OFF here.
   # The memory tests skip themselves (no operator new replacement under sanitizers).
-  timed "tsan tests" "$dir/tests/parvis_tests" \
-    --gtest_filter='-*/opencl:*OpenCl*:*AcrossBackends*:ConcurrencyBackends.*:ExecutorSelection.OpenCl*:ExecutorSelection.WarmUp*:*RealData*:SimNoise.*:PaperExperiments.*'
+  timed "tsan tests" "$dir/tests/parvis_tests" --gtest_filter='-*RealData*:SimNoise.*:PaperExperiments.*'
 }
 
 run_fuzz() {

@@ -29,6 +29,10 @@ target_link_libraries(parvis
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads
   PRIVATE TBB::tbb parvis_warnings)
 target_include_directories(parvis SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# Most sources reach Eigen and OpenCV through the public headers: parse them once per build. Only
+# parvis's own build uses this; a consumer's sources compile without it (tests/downstream checks).
+target_precompile_headers(parvis PRIVATE <Eigen/Geometry> <opencv2/core.hpp> <algorithm> <cmath> <memory>
+                          <string> <vector>)
 
 # The SPEC's float formulas are reproducible only when evaluated as written: the CPU bodies live in
 # public headers, so every consumer compiles them without contraction into fused multiply-adds.

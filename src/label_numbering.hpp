@@ -35,7 +35,8 @@ class LabelNumberingPlan {
 #endif
 
  private:
-  int width_, height_;
+  [[maybe_unused]] int width_;  // read only by the OpenCL steps
+  int height_;
   cpu::LabelNumbering cpu_;
   Image column_roots_, header_, id_of_label_;
 };

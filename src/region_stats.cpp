@@ -42,10 +42,11 @@ struct RegionPlan {
 namespace {
 
 constexpr const char* kCompute = "RegionStatistics::compute";
+
+#ifdef PARVIS_WITH_OPENCL
 constexpr int kRecordWords = 16;      // REGION_WORDS of kernels/region_stats.cl
 constexpr std::size_t kSegment = 64;  // SEGMENT of kernels/region_stats.cl
 
-#ifdef PARVIS_WITH_OPENCL
 std::int64_t join64(std::int32_t lo, std::int32_t hi) {
   return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(hi)) << 32) |
                                    static_cast<std::uint32_t>(lo));
