@@ -1,8 +1,8 @@
 // Scalar reference ("oracle") for depth/colour registration, written straight from
-// /work/shared/SPEC.md sections 0 and 1. It is deliberately slow and literal: one pixel at a
-// time, float only, every expression parenthesised in the order the SPEC writes it, so that a
-// build with -ffp-contract=off and without fast-math reproduces the SPEC's values bit for bit.
-// Standard library only; no parvis, OpenCV or Eigen.
+// the shared SPEC.md (../shared/SPEC.md beside the checkout), sections 0 and 1. It is deliberately slow and literal:
+// one pixel at a time, float only, every expression parenthesised in the order the SPEC writes it, so that a build with
+// -ffp-contract=off and without fast-math reproduces the SPEC's values bit for bit. Standard library only; no parvis,
+// OpenCV or Eigen.
 #pragma once
 
 #include <cmath>
