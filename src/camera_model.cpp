@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -13,6 +14,7 @@
 
 #include "kinect_v2_default.hpp"
 #include "parvis/error.hpp"
+#include "storage_text.hpp"
 
 namespace parvis {
 
@@ -156,16 +158,17 @@ class CalibrationFile {
  public:
   // An optional file may be absent; one that exists must parse.
   CalibrationFile(const std::string& path, bool optional) : path_(path) {
-    if (!std::ifstream(path)) {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) {
       if (optional) return;
       detail::throw_error(where() + ": cannot read the file");
     }
-    try {
-      present_ = storage_.open(path, cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-      detail::throw_error(where() + ": not readable OpenCV YAML (" + e.what() + ")");
-    }
-    if (!present_) detail::throw_error(where() + ": cannot read the file");
+    // Read here and opened from memory so that the text passes the same checks as every other
+    // YAML parvis reads (src/storage_text.cpp).
+    const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+    if (file.bad()) detail::throw_error(where() + ": cannot read the file");
+    detail::open_storage_text(storage_, text, where(), detail::StorageSyntax::yaml_only);
+    present_ = true;
   }
   bool present() const { return present_; }
 

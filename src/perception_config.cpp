@@ -7,6 +7,7 @@
 #include "config_reader.hpp"
 #include "parvis/error.hpp"
 #include "parvis/perception.hpp"
+#include "storage_text.hpp"
 
 namespace parvis {
 
@@ -120,13 +121,7 @@ void read_all(const cv::FileStorage& storage, const std::string& source, Percept
 
 PerceptionConfig PerceptionConfig::parse(const std::string& text, const std::string& source) {
   cv::FileStorage storage;
-  try {
-    storage.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-  } catch (const std::exception& e) {
-    // cv::Exception, and std::length_error that OpenCV's parser lets escape on some malformed maps.
-    detail::throw_error(source + ": not valid YAML or JSON: " + e.what());
-  }
-  require(storage.isOpened(), source.c_str(), "text", "is not valid YAML or JSON");
+  detail::open_storage_text(storage, text, source, detail::StorageSyntax::yaml_or_json);
   PerceptionConfig config;
   try {
     read_all(storage, source, config);

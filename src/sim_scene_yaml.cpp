@@ -10,6 +10,7 @@
 
 #include "parvis/error.hpp"
 #include "parvis/sim/scene.hpp"
+#include "storage_text.hpp"
 
 namespace parvis::sim {
 
@@ -256,14 +257,7 @@ std::string scene_to_yaml(const Scene& s) {
 
 Scene scene_from_yaml(const std::string& text) {
   cv::FileStorage fs;
-  try {
-    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const std::exception& e) {
-    // cv::Exception, but OpenCV's parser also lets std::length_error escape (an empty key in a
-    // flow map: "{ : 0 }"), found by fuzz_scene_yaml.
-    parvis::detail::throw_error(std::string("sim scene: the text is not valid YAML (") + e.what() + ")");
-  }
-  if (!fs.isOpened()) parvis::detail::throw_error("sim scene: the text is not valid YAML");
+  parvis::detail::open_storage_text(fs, text, "sim scene", parvis::detail::StorageSyntax::yaml_only);
   try {
     return read_scene(fs.root());
   } catch (const parvis::Error&) {

@@ -27,7 +27,8 @@ else()
 endif()
 
 include(GoogleTest)
-gtest_discover_tests(parvis_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+# A test that hangs fails after 5 minutes instead of ctest's default 25 (the slowest takes seconds).
+gtest_discover_tests(parvis_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
 
 # The oracles' own hand-worked checks: a wrong oracle would make every comparison meaningless.
 add_executable(parvis_oracle_selftest oracles/oracle_selftest.cpp)

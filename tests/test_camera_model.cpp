@@ -220,6 +220,11 @@ TEST(GenericRgbdRig, UnreadableOrIncompleteYamlNamesFileAndKey) {
     EXPECT_ERROR_WITH(GenericRgbdRig::load_iai_kinect2(f->path()), "calib_ir.yaml: missing cameraMatrix");
   }
   {
+    // Checked before OpenCV reads it (src/storage_text.cpp): OpenCV would drop the rest of line 2.
+    auto f = folder_with("%YAML:1.0\ncameraMatrix: 1\rdistortionCoefficients: 2\n", colour, pose);
+    EXPECT_ERROR_WITH(GenericRgbdRig::load_iai_kinect2(f->path()), "calib_ir.yaml: line 2 holds a carriage return");
+  }
+  {
     auto f = folder_with("this is : not : yaml [ {", colour, pose);
     EXPECT_ERROR_WITH(GenericRgbdRig::load_iai_kinect2(f->path()), "calib_ir.yaml");
   }

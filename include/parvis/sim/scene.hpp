@@ -93,7 +93,8 @@ Object make_clutter(const std::string& name, float x, float y, float yaw, Eigen:
 Scene default_scene();
 
 // The YAML format of docs/simulator.md (cv::FileStorage). Unknown keys, missing required keys and
-// bad values raise parvis::Error naming the key.
+// bad values raise parvis::Error naming the key; text that is not one block mapping after
+// %YAML:1.0 raises it naming the line.
 std::string scene_to_yaml(const Scene& scene);
 Scene scene_from_yaml(const std::string& text);
 void save_scene(const Scene& scene, const std::string& path);
