@@ -17,6 +17,10 @@ steps=("$@")
 ((${#steps[@]})) || steps=(asan tsan fuzz)
 jobs="${PARVIS_JOBS:-$(nproc)}"  # PARVIS_JOBS=1 on a shared machine
 fuzz_seconds="${PARVIS_FUZZ_SECONDS:-30}"
+# A fixed seed makes CI's fuzzing repeatable: the same tree tries the same inputs in the same order,
+# so a CI verdict does not depend on luck and a finding reproduces. PARVIS_FUZZ_SEED=0 picks a new
+# seed each run, for fuzzing by hand.
+fuzz_seed="${PARVIS_FUZZ_SEED:-1}"
 start_all=$SECONDS
 
 packages=(cmake make clang libclang-rt-14-dev llvm pkg-config libopencv-dev libeigen3-dev libtbb-dev
@@ -125,13 +129,6 @@ run_fuzz() {
   for source in tests/fuzz/fuzz_*.cpp; do
     local name
     name="$(basename "$source" .cpp)"
-    # OpenCV 4.6's YAML reader loops forever on some malformed text after a "%YAML:1.0" directive
-    # (found by this harness: "%YAML:1.0\n  m: 9\nob--\n  b"; docs/robustness.md). It cannot be
-    # fixed in parvis, so CI does not run it; fuzz_scene_yaml covers the same reader and has not hit it.
-    if [ "$name" = fuzz_perception_config ]; then
-      echo "robustness: $name not run: known OpenCV 4.6 YAML reader hang (docs/robustness.md)"
-      continue
-    fi
     fuzzers+=("$name")
   done
   # One fuzzer per core at a time; each writes its own log.
@@ -142,7 +139,7 @@ run_fuzz() {
     (
       cd "$work"
       # Leaks are checked at exit of each run (-detect_leaks=1 is libFuzzer's default with ASan).
-      "$asan_dir/tests/fuzz/$name" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
+      "$asan_dir/tests/fuzz/$name" -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
         -artifact_prefix="$findings/$name-" -print_final_stats=1 "$work/$name" > "$work/$name.log" 2>&1
     ) &
     pids+=($!)
