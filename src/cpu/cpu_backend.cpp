@@ -12,7 +12,18 @@ namespace {
 
 // One arena per thread count, shared by every executor that asks for it; oneTBB's global worker
 // pool is shared by all arenas, so several executors never run more threads than the hardware has.
+//
+// Except under ThreadSanitizer, where each executor gets its own. When the slots of a shared arena
+// are taken, execute() hands one executor's loop to another executor's thread inside oneTBB's
+// library, which is not instrumented, and that thread reads the loop's functor on the first
+// thread's stack before any annotation of ours can run. TSan reported exactly that read as a race
+// (Concurrency.ThreadsWithTheirOwnExecutors*, once in many CI runs). With one arena per executor
+// only its own submission thread ever enters, so nothing is handed over that way, and the data
+// races TSan looks for, inside a kernel and between threads sharing one executor, are unchanged.
 std::shared_ptr<tbb::task_arena> shared_arena(int threads) {
+#ifdef PARVIS_TSAN
+  return std::make_shared<tbb::task_arena>(threads);
+#else
   static std::mutex mutex;
   static std::map<int, std::weak_ptr<tbb::task_arena>> arenas;
   std::lock_guard<std::mutex> lock(mutex);
@@ -23,6 +34,7 @@ std::shared_ptr<tbb::task_arena> shared_arena(int threads) {
     slot = arena;
   }
   return arena;
+#endif
 }
 
 // How long the submission thread waits for the next launch, and finish() for the last one, before
