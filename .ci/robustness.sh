@@ -114,8 +114,13 @@ run_tsan() {
   echo "robustness: CPU tests under ThreadSanitizer"
   # The tsan preset builds without OpenCL: PoCL's pthreads and its LLVM JIT are not instrumented
   # (docs/robustness.md). So CI also builds and tests PARVIS_WITH_OPENCL=OFF here.
-  # The memory tests skip themselves (no operator new replacement under sanitizers).
-  timed "tsan tests" "$dir/tests/parvis_tests" --gtest_filter='-*RealData*:SimNoise.*:PaperExperiments.*'
+  # The memory tests skip themselves (no operator new replacement under sanitizers). Three
+  # registration tests that only vary scenes and formats over the same threaded code are left out
+  # for time (35 of 113 s); docs/robustness.md says which registration tests still run.
+  local slow_variants='RegistrationTest.MatchesOracleOnSyntheticScenes/*:RegistrationTest.U16DepthAndEveryColourFormat/*'
+  slow_variants+=':RegistrationTest.FusedClassMaskEqualsLutOnRegisteredColour/*'
+  timed "tsan tests" "$dir/tests/parvis_tests" \
+    --gtest_filter="-*RealData*:SimNoise.*:PaperExperiments.*:$slow_variants"
 }
 
 run_fuzz() {
