@@ -131,11 +131,7 @@ run_fuzz() {
   mkdir -p "$findings"
   echo "robustness: fuzzing each harness for $fuzz_seconds s"
   local fuzzers=() pids=() failed=0
-  for source in tests/fuzz/fuzz_*.cpp; do
-    local name
-    name="$(basename "$source" .cpp)"
-    fuzzers+=("$name")
-  done
+  for source in tests/fuzz/fuzz_*.cpp; do fuzzers+=("$(basename "$source" .cpp)"); done
   # One fuzzer per core at a time; each writes its own log.
   local i=0
   for name in "${fuzzers[@]}"; do

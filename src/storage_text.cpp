@@ -39,9 +39,8 @@ bool starts_with(std::string_view s, std::string_view prefix) {
 // !<tag:yaml.org,2002:binary>). That reader has loops of its own that did not return on fuzzed rows.
 bool binary_tag(std::string_view line) {
   for (std::size_t bang = line.find('!'); bang != std::string_view::npos; bang = line.find('!', bang + 1)) {
-    const std::size_t end = line.find(' ', bang);
-    if (line.substr(bang, end == std::string_view::npos ? end : end - bang).find("binary") != std::string_view::npos)
-      return true;
+    const std::string_view tag = line.substr(bang, line.find(' ', bang) - bang);  // to the line's end if no space
+    if (tag.find("binary") != std::string_view::npos) return true;
   }
   return false;
 }
@@ -131,15 +130,14 @@ void check_storage_text(const std::string& text, const std::string& source, Stor
 void open_storage_text(cv::FileStorage& storage, const std::string& text, const std::string& source,
                        StorageSyntax syntax) {
   check_storage_text(text, source, syntax);
+  const std::string invalid = source + ": not valid " + (syntax == StorageSyntax::yaml_only ? "YAML" : "YAML or JSON");
   try {
     storage.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const std::exception& e) {
     // cv::Exception, and std::length_error that OpenCV's reader lets escape on some malformed maps.
-    throw_error(source + ": not valid " + (syntax == StorageSyntax::yaml_only ? "YAML" : "YAML or JSON") + " (" +
-                e.what() + ")");
+    throw_error(invalid + " (" + e.what() + ")");
   }
-  if (!storage.isOpened())
-    throw_error(source + ": not valid " + std::string(syntax == StorageSyntax::yaml_only ? "YAML" : "YAML or JSON"));
+  if (!storage.isOpened()) throw_error(invalid);
 }
 
 }  // namespace parvis::detail

@@ -95,9 +95,7 @@ class CpuBackend final : public BackendImpl {
     }
     char fork = 0, join = 0;
     PARVIS_TSAN_RELEASE(&fork);
-    // execute() may hand this functor to a worker already in a busy arena: it acquires too.
     arena_->execute([&] {
-      PARVIS_TSAN_ACQUIRE(&fork);
       tbb::parallel_for(
           tbb::blocked_range<int>(0, rows),
           [&](const tbb::blocked_range<int>& r) {
@@ -127,7 +125,6 @@ class CpuBackend final : public BackendImpl {
     char fork = 0, join = 0;
     PARVIS_TSAN_RELEASE(&fork);
     arena_->execute([&] {
-      PARVIS_TSAN_ACQUIRE(&fork);
       tbb::parallel_for(0, chunks, [&](int chunk) {
         PARVIS_TSAN_ACQUIRE(&fork);
         run_chunk(chunk);
