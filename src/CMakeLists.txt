@@ -36,9 +36,13 @@ set(PARVIS_PIPELINE_SOURCES
   pipelines/perception_config.cpp pipelines/debug_view.cpp
   pipelines/colour_detector.cpp pipelines/colour_detector_config.cpp pipelines/colour_candidates.cpp
   pipelines/colour_training.cpp pipelines/colour_debug_view.cpp)
+# Host-side tracking over the pipelines' detections: no executor, no kernels.
+set(PARVIS_TRACKING_SOURCES
+  tracking/ball_motion.cpp tracking/ball_tracker.cpp tracking/obstacle_tracker.cpp
+  tracking/reference_ball_filter.cpp tracking/measurement_noise.cpp)
 
 add_library(parvis ${PARVIS_RUNTIME_SOURCES} ${PARVIS_MODEL_SOURCES} ${PARVIS_KERNEL_SOURCES}
-                   ${PARVIS_PIPELINE_SOURCES})
+                   ${PARVIS_PIPELINE_SOURCES} ${PARVIS_TRACKING_SOURCES})
 add_library(parvis::parvis ALIAS parvis)
 
 if(PARVIS_WITH_OPENCL)

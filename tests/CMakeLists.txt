@@ -1,6 +1,6 @@
 # Unit tests: one GTest binary, every suite parameterised over the backends this build has, so
 # that the test list reads <Suite>.<test>/cpu and <Suite>.<test>/opencl. Folders follow the
-# library's floors (src/runtime, models, kernels, pipelines, sim); robustness holds the classes of
+# library's floors (src/runtime, models, kernels, pipelines, tracking, sim); robustness holds the classes of
 # bad input that cut across them, eval the real-data and paper experiments.
 set(PARVIS_TEST_SOURCES
   support/backends.cpp
@@ -10,6 +10,7 @@ set(PARVIS_TEST_SOURCES
   kernels/test_registration_avx2.cpp kernels/test_ccl_measure.cpp
   pipelines/test_perception.cpp pipelines/test_colour_detector.cpp
   sim/test_sim_geometry.cpp sim/test_sim_noise.cpp sim/test_sim_scene.cpp
+  tracking/test_ball_motion.cpp tracking/test_ball_tracker.cpp tracking/test_obstacle_tracker.cpp
   eval/test_paper_experiments.cpp eval/test_real_data_eval.cpp eval/test_obstacle_real_data.cpp
   eval/test_colour_eval.cpp
   robustness/test_robustness.cpp robustness/test_robustness_limits.cpp)

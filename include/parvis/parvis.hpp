@@ -1,9 +1,11 @@
 #pragma once
 // Everything a robot's code uses, in one include: the runtime, every kernel, the camera and colour
-// models and the pipelines. The simulator (parvis/sim/*.hpp, target parvis::sim) and the CPU bodies
+// models, the pipelines and the trackers. The simulator (parvis/sim/*.hpp, target parvis::sim) and the CPU bodies
 // (parvis/cpu/*.hpp, target parvis::cpu_bodies) are included separately.
 
 #include "parvis/ball_detector.hpp"
+#include "parvis/ball_motion.hpp"
+#include "parvis/ball_tracker.hpp"
 #include "parvis/boosted_trees.hpp"
 #include "parvis/box_sums.hpp"
 #include "parvis/camera_model.hpp"
@@ -28,6 +30,7 @@
 #include "parvis/lut_trainer.hpp"
 #include "parvis/morphology.hpp"
 #include "parvis/object_points.hpp"
+#include "parvis/obstacle_tracker.hpp"
 #include "parvis/obstacle_detector.hpp"
 #include "parvis/obstacle_features.hpp"
 #include "parvis/opencv.hpp"
@@ -35,9 +38,11 @@
 #include "parvis/pixel_format.hpp"
 #include "parvis/pose.hpp"
 #include "parvis/radial_distance_model.hpp"
+#include "parvis/reference_ball_filter.hpp"
 #include "parvis/region_colour_stats.hpp"
 #include "parvis/region_stats.hpp"
 #include "parvis/registration.hpp"
 #include "parvis/select_classes.hpp"
 #include "parvis/threshold.hpp"
+#include "parvis/tracking.hpp"
 #include "parvis/version.hpp"
