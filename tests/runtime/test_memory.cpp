@@ -11,13 +11,16 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <malloc.h>
 #include <new>
 #include <vector>
 
+#include "parvis/ball_tracker.hpp"
 #include "parvis/gaussian.hpp"
+#include "parvis/obstacle_tracker.hpp"
 #include "parvis/threshold.hpp"
 #include "parvis/height_histogram.hpp"
 #include "parvis/lut_segment.hpp"
@@ -294,6 +297,60 @@ TEST(MemoryPipeline, WarmPerceptionFrameAllocatesNothing) {
   std::printf("[ memory   ] Perception::process: %.2f operator new per frame\n", per_frame);
   EXPECT_EQ(per_frame, 0.0);
   EXPECT_EQ(balls, 2u);  // it really ran the pipeline
+}
+
+}  // namespace
+
+namespace {
+
+// operator new calls per call of `frame` on the host alone (the trackers have no executor).
+template <typename Frame>
+double host_allocations_per_frame(Frame&& frame, int frames, int warm = 50) {
+  for (int i = 0; i < warm; ++i) frame();
+  allocations.store(0);
+  counting.store(true);
+  for (int i = 0; i < frames; ++i) frame();
+  counting.store(false);
+  return static_cast<double>(allocations.load()) / frames;
+}
+
+// Warm trackers allocate nothing: tracks start, are confirmed, coast and are dropped in fixed slots,
+// with clutter and with more detections than tracks.
+TEST(MemoryTracking, WarmTrackersAllocateNothing) {
+#ifdef PARVIS_TEST_SANITIZED
+  GTEST_SKIP() << "operator new is not replaced under a sanitizer (see the top of test_memory.cpp)";
+#endif
+  parvis::BallTracker balls;
+  parvis::ObstacleTracker obstacles;
+  std::vector<parvis::BallMeasurement> ball_detections(5);
+  std::vector<parvis::ObstacleMeasurement> obstacle_detections(12);
+  int frame = 0;
+  double sink = 0;
+  const auto step = [&] {
+    const double t = frame / 30.0;
+    // A rolling ball seen 4 frames in 5, and clutter that changes every frame.
+    ball_detections[0].position_mm = {2000 + 500 * t, 300, 110};
+    for (std::size_t i = 1; i < ball_detections.size(); ++i)
+      ball_detections[i].position_mm = {1000.0 * i + 37 * (frame % 11), -800.0 * i + 53 * (frame % 7), 110};
+    for (std::size_t i = 0; i < obstacle_detections.size(); ++i)
+      obstacle_detections[i].position_mm = {700.0 * i + (i % 3 == 0 ? 61.0 * (frame % 13) : 200 * t), 400.0 * i};
+    const std::size_t ball_count = frame % 5 == 4 ? 0 : 1 + static_cast<std::size_t>(frame % 5);
+    balls.update(t, {100.0 * t, 0, 0.1 * t}, ball_detections.data(), ball_count);
+    obstacles.update(t, {100.0 * t, 0, 0.1 * t}, obstacle_detections.data(), 6 + static_cast<std::size_t>(frame % 7));
+    if (balls.ball() != nullptr) {
+      const parvis::BallState ahead = balls.predict(t + 0.5);
+      const auto landing = balls.landing();
+      const auto crossing = balls.line_crossing({9000, -1000}, {9000, 1000});
+      sink += ahead.position_mm.x() + (landing ? landing->time_s : 0) + (crossing ? crossing->time_s : 0);
+    }
+    ++frame;
+  };
+  const double per_frame = host_allocations_per_frame(step, 3000);
+  std::printf("[ memory   ] BallTracker + ObstacleTracker update: %.2f operator new per frame\n", per_frame);
+  EXPECT_EQ(per_frame, 0.0);
+  ASSERT_NE(balls.ball(), nullptr);  // it really tracked
+  EXPECT_GE(obstacles.track_count(), 6u);
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 }  // namespace
