@@ -88,7 +88,8 @@ target_include_directories(parvis PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}
 
 # The simulator: its own target, so that robot code that does not ask for a ray caster and a YAML
 # scene reader does not link them.
-add_library(parvis_sim sim/geometry.cpp sim/noise.cpp sim/renderer.cpp sim/rig.cpp sim/scene.cpp sim/scene_yaml.cpp)
+add_library(parvis_sim sim/geometry.cpp sim/noise.cpp sim/renderer.cpp sim/rig.cpp sim/scene.cpp sim/scene_yaml.cpp
+            sim/sequence.cpp sim/sequence_yaml.cpp)
 add_library(parvis::sim ALIAS parvis_sim)
 set_target_properties(parvis_sim PROPERTIES EXPORT_NAME sim)
 set_target_properties(parvis_sim PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON

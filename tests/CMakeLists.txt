@@ -9,7 +9,7 @@ set(PARVIS_TEST_SOURCES
   models/test_boosted_trees.cpp models/test_colour_camera.cpp
   kernels/test_registration_avx2.cpp kernels/test_ccl_measure.cpp
   pipelines/test_perception.cpp pipelines/test_colour_detector.cpp
-  sim/test_sim_geometry.cpp sim/test_sim_noise.cpp sim/test_sim_scene.cpp
+  sim/test_sim_geometry.cpp sim/test_sim_noise.cpp sim/test_sim_scene.cpp sim/test_sim_sequence.cpp
   eval/test_paper_experiments.cpp eval/test_real_data_eval.cpp eval/test_obstacle_real_data.cpp
   eval/test_colour_eval.cpp
   robustness/test_robustness.cpp robustness/test_robustness_limits.cpp)

@@ -11,8 +11,10 @@
 #include "parvis/sim/scene.hpp"
 #include "models/read_file.hpp"
 #include "models/storage_text.hpp"
+#include "sim/scene_yaml.hpp"
 
 namespace parvis::sim {
+namespace scene_yaml {
 
 namespace {
 
@@ -20,14 +22,16 @@ constexpr const char* format_name = "parvis-sim-scene";
 constexpr int format_version = 1;
 constexpr std::size_t max_scene_objects = 1000000;  // as sim::Renderer checks
 
-[[noreturn]] void fail(const std::string& key, const std::string& problem) {
-  parvis::detail::throw_error("sim scene: '" + key + "' " + problem);
-}
-
 void write_rgb(cv::FileStorage& fs, const char* key, Rgb c) { fs << key << "[:" << c.r << c.g << c.b << "]"; }
 
 void write_vec(cv::FileStorage& fs, const char* key, const Eigen::Vector3f& v) {
   fs << key << "[:" << v.x() << v.y() << v.z() << "]";
+}
+
+}  // namespace
+
+[[noreturn]] void fail(const std::string& key, const std::string& problem) {
+  parvis::detail::throw_error("sim scene: '" + key + "' " + problem);
 }
 
 // A map's keys must all be known: a misspelt key would otherwise be silently ignored.
@@ -70,6 +74,21 @@ void read(const cv::FileNode& map, const std::string& path, const char* key, Eig
   for (int i = 0; i < 3; ++i) value[i] = read_number(node[i], name);
 }
 
+std::string read_string(const cv::FileNode& map, const std::string& path, const char* key, bool required) {
+  const cv::FileNode node = map[key];
+  if (node.empty()) {
+    if (required) fail(join(path, key), "is missing");
+    return {};
+  }
+  if (!node.isString()) fail(join(path, key), "must be a string");
+  return static_cast<std::string>(node);
+}
+
+namespace {
+
+// The overloads below would hide the exposed ones from the code in this namespace.
+using scene_yaml::read;
+
 void read(const cv::FileNode& map, const std::string& path, const char* key, Rgb& value, bool required) {
   const cv::FileNode node = map[key];
   const std::string name = join(path, key);
@@ -93,16 +112,6 @@ void read(const cv::FileNode& map, const std::string& path, const char* key, boo
   if (!node.isInt() || (static_cast<int>(node) != 0 && static_cast<int>(node) != 1))
     fail(join(path, key), "must be 0 or 1");
   value = static_cast<int>(node) == 1;
-}
-
-std::string read_string(const cv::FileNode& map, const std::string& path, const char* key, bool required) {
-  const cv::FileNode node = map[key];
-  if (node.empty()) {
-    if (required) fail(join(path, key), "is missing");
-    return {};
-  }
-  if (!node.isString()) fail(join(path, key), "must be a string");
-  return static_cast<std::string>(node);
 }
 
 Eigen::Vector3f default_size(ObjectClass type) {
@@ -139,6 +148,8 @@ Object read_object(const cv::FileNode& node, const std::string& path) {
   if (o.reflectivity > 1) fail(path + ".reflectivity", "must be at most 1 (negative = from the colour)");
   return o;
 }
+
+}  // namespace
 
 Scene read_scene(const cv::FileNode& root) {
   check_keys(root, "", {"format", "version", "field", "light", "observer", "camera_mount", "objects"});
@@ -206,11 +217,7 @@ Scene read_scene(const cv::FileNode& root) {
   return s;
 }
 
-}  // namespace
-
-std::string Scene::to_yaml() const {
-  const Scene& s = *this;
-  cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+void write_scene(cv::FileStorage& fs, const Scene& s) {
   fs << "format" << format_name << "version" << format_version;
   const Field& f = s.field;
   fs << "field"
@@ -249,6 +256,13 @@ std::string Scene::to_yaml() const {
     fs << "reflectivity" << o.reflectivity << "}";
   }
   fs << "]";
+}
+
+}  // namespace scene_yaml
+
+std::string Scene::to_yaml() const {
+  cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+  scene_yaml::write_scene(fs, *this);
   return fs.releaseAndGetString();
 }
 
@@ -256,7 +270,7 @@ Scene Scene::parse(const std::string& text) {
   cv::FileStorage fs;
   parvis::detail::open_storage_text(fs, text, "sim scene", parvis::detail::StorageSyntax::yaml_only);
   try {
-    return read_scene(fs.root());
+    return scene_yaml::read_scene(fs.root());
   } catch (const parvis::Error&) {
     throw;
   } catch (const std::exception& e) {
