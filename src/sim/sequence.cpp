@@ -368,11 +368,14 @@ Sequence pass_behind_robot() {
 
 Sequence robots_crossing() {
   Sequence s = base("robots_crossing");
-  // Both paths run through (3250, 0), A at t = 1.5 s, B at t = 2.5 s: the centres stay 865 mm or more apart.
-  s.scene.objects.push_back(named(make_robot(2500, 1300, -1.0472f, {200, 0, 200}), "robot_a"));
-  s.scene.objects.push_back(named(make_robot(4500, 2165, -2.0944f, {0, 170, 220}), "robot_b"));
-  s.motions.push_back(motion("robot_a", Motion::Kind::linear, {500, -866, 0}));
-  Motion b = motion("robot_b", Motion::Kind::linear, {-500, -866, 0});
+  // Both paths run through (3400, 500): robot_a (driving right across the view) at t = 1 s,
+  // robot_b (driving away, turning) at t = 2.5 s; the centres stay 758 mm or more apart, more than
+  // the two half diagonals (736 mm), so they never touch. Around t = 1.2 s robot_b passes in front
+  // of robot_a; it is the lower of the two (650 mm) so that robot_a's top stays in view above it.
+  s.scene.objects.push_back(named(make_robot(3400, 1700, -1.5708f, {200, 0, 200}), "robot_a"));
+  s.scene.objects.push_back(named(make_robot(1775, 0, 0.2985f, {0, 170, 220}, {520, 520, 650}), "robot_b"));
+  s.motions.push_back(motion("robot_a", Motion::Kind::linear, {0, -1200, 0}));
+  Motion b = motion("robot_b", Motion::Kind::linear, {650, 200, 0});
   b.yaw_rate = 0.3f;
   s.motions.push_back(b);
   return s;

@@ -267,6 +267,26 @@ TEST(SimSequence, SceneAtMovesObjectsAndTheObserver) {
   EXPECT_NEAR(c.scene_at(1).objects[b].yaw, c.scene.objects[b].yaw + 0.3f, 1e-6f);
 }
 
+// The two robots' paths cross (each passes the other's line of travel) but the boxes never touch:
+// their centres stay farther apart than the two half diagonals.
+TEST(SimSequence, RobotsCrossWithoutColliding) {
+  const Sequence s = tracking_sequence("robots_crossing");
+  const std::size_t a = s.index_of("robot_a"), b = s.index_of("robot_b");
+  const Eigen::Vector3f size_a = s.scene.objects[a].size, size_b = s.scene.objects[b].size;
+  const float clearance = std::hypot(size_a.x(), size_a.y()) / 2 + std::hypot(size_b.x(), size_b.y()) / 2;
+  auto side = [&](std::size_t mover, std::size_t other, double t) {  // which side of mover's path other is on
+    const Eigen::Vector3f p0 = s.scene.objects[mover].centre, v = s.motion_of(mover)->velocity;
+    const Eigen::Vector3f d = s.state_at(other, t).position - p0;
+    return v.x() * d.y() - v.y() * d.x() > 0;
+  };
+  float closest = std::numeric_limits<float>::max();
+  for (double t = 0; t <= s.duration_s; t += 1e-3)
+    closest = std::min(closest, (s.state_at(a, t).position - s.state_at(b, t).position).head<2>().norm());
+  EXPECT_GT(closest, clearance);
+  EXPECT_NE(side(a, b, 0), side(a, b, s.duration_s));
+  EXPECT_NE(side(b, a, 0), side(b, a, s.duration_s));
+}
+
 // ---------------------------------------------------------------------------------------------
 // The built-in sequences as the depth camera sees them.
 
@@ -301,6 +321,10 @@ void expect_visible(const Sequence& s, const Visibility& v, const std::string& o
     counts += std::to_string(row[i]) + " ";
   }
   EXPECT_GE(seen, 0.9 * v.pixels.size()) << s.name << " " << object << ": " << counts;
+  int fewest = std::numeric_limits<int>::max();
+  for (const std::vector<int>& row : v.pixels) fewest = std::min(fewest, row[i]);
+  std::cout << "[ info ] " << s.name << " " << object << ": > 30 depth pixels in " << seen << " of " << v.pixels.size()
+            << " frames (fewest " << fewest << ")\n";
 }
 
 TEST(SimSequence, EveryTrackedObjectIsInView) {
@@ -337,6 +361,38 @@ TEST(SimSequence, PassBehindRobotHidesTheBallForAboutOneSecond) {
   EXPECT_EQ(before, n_before);
   EXPECT_EQ(after, n_after);
   std::cout << "[ info ] pass_behind_robot: ball hidden " << hidden << " s (" << first << " .. " << last << " s)\n";
+}
+
+// Full frames (colour too) at the start, the middle and the end: every object is seen by both cameras
+// (the colour camera's view is 83 x 53 degrees, lower than the depth camera's), except the pass
+// ball in the middle of its hidden stretch.
+TEST(SimSequence, EverySequenceInColourAtAFewFrames) {
+  RenderOptions opt;
+  opt.colour = true;
+  opt.threads = 2;
+  const Renderer renderer(Rig::generic(), NoiseModel{}, opt);
+  Frame frame;
+  double total_ms = 0;
+  int frames = 0;
+  for (const Sequence& s : tracking_sequences()) {
+    const int n = s.frame_count();
+    for (int f : {0, n / 2, n - 1}) {
+      const auto start = std::chrono::steady_clock::now();
+      renderer.render(s.scene_at(s.time_of(f)), static_cast<std::uint64_t>(f), frame);
+      total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      ++frames;
+      for (std::size_t i = 0; i < frame.objects.size(); ++i) {
+        const ObjectTruth& o = frame.objects[i];
+        if (s.name == "pass_behind_robot" && o.name == "ball" && f == n / 2) {
+          EXPECT_EQ(o.depth_pixels, 0);
+          continue;
+        }
+        EXPECT_GT(o.depth_pixels, 30) << s.name << " " << o.name << " frame " << f;
+        EXPECT_GT(o.colour_pixels, 30) << s.name << " " << o.name << " frame " << f;
+      }
+    }
+  }
+  std::cout << "[ info ] " << frames << " full colour frames, 2 threads: " << total_ms / frames << " ms each\n";
 }
 
 TEST(SimSequence, OneFullColourFrameTime) {
