@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 #include <limits>
 #include <string>
@@ -496,6 +498,25 @@ TEST(SimSequence, MinimalFileTakesTheDefaults) {
   EXPECT_EQ(s.frame_count(), 61);
   const std::string no_observer = replace(minimal, "observer_motion: { vx: 100, vy: 0, yaw_rate: 0.1 }\n", "");
   EXPECT_EQ(Sequence::parse(no_observer).observer_motion.vx, 0);
+}
+
+// The full example of docs/sim/sequences.md parses (found next to this file's source; skipped
+// when the sources are not where the build saw them).
+TEST(SimSequence, TheDocumentedExampleParses) {
+  std::string here = __FILE__;
+  const std::string path = here.substr(0, here.rfind("tests/sim/")) + "docs/sim/sequences.md";
+  std::ifstream in(path);
+  if (!in) GTEST_SKIP() << path << " not found";
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto begin = doc.find("```yaml\n"), end = doc.find("```", begin + 8);
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  const Sequence s = Sequence::parse(doc.substr(begin + 8, end - begin - 8));
+  EXPECT_EQ(s.name, "lob");
+  ASSERT_EQ(s.motions.size(), 1u);
+  const Sequence lob = tracking_sequence("lob");
+  EXPECT_EQ(motion_members(s.motions[0]), motion_members(lob.motions[0]));
+  EXPECT_EQ(s.ground_contacts(0).size(), 3u);
 }
 
 TEST(SimSequence, YamlErrorsNameTheKeyPath) {
