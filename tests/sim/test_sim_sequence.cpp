@@ -444,6 +444,15 @@ TEST(SimSequence, YamlRoundTripIsExactForEveryBuiltInSequence) {
     SCOPED_TRACE(s.name);
     expect_same(s, Sequence::parse(s.to_yaml()));
   }
+  // A still scene (no motions: "motions: []") round-trips too, and stands still.
+  Sequence still;
+  still.name = "still";
+  still.scene = default_scene();
+  const Sequence back = Sequence::parse(still.to_yaml());
+  expect_same(still, back);
+  EXPECT_EQ(back.state_at(2, 1.5).position, still.scene.objects[2].centre);
+  EXPECT_EQ(back.state_at(2, 1.5).velocity, Eigen::Vector3f::Zero());
+  EXPECT_EQ(back.motion_of(2), nullptr);
   Sequence odd = tracking_sequence("lob");
   odd.rate_hz = 29.97;
   odd.duration_s = 1.0 / 3;
