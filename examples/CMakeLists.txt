@@ -8,3 +8,6 @@ add_executable(parvis_real_data_eval real_data_eval.cpp)
 target_link_libraries(parvis_real_data_eval PRIVATE parvis::parvis parvis::sim parvis_eval parvis_warnings)
 add_executable(parvis_colour_eval colour_eval.cpp)
 target_link_libraries(parvis_colour_eval PRIVATE parvis::parvis parvis_eval parvis_warnings)
+add_executable(parvis_tracking_eval tracking_eval.cpp)
+target_link_libraries(parvis_tracking_eval PRIVATE parvis::parvis parvis::sim parvis_eval nlohmann_json::nlohmann_json
+                                                   parvis_warnings)

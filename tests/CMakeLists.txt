@@ -12,7 +12,7 @@ set(PARVIS_TEST_SOURCES
   sim/test_sim_geometry.cpp sim/test_sim_noise.cpp sim/test_sim_scene.cpp sim/test_sim_sequence.cpp
   tracking/test_ball_motion.cpp tracking/test_ball_tracker.cpp tracking/test_obstacle_tracker.cpp
   eval/test_paper_experiments.cpp eval/test_real_data_eval.cpp eval/test_obstacle_real_data.cpp
-  eval/test_colour_eval.cpp
+  eval/test_colour_eval.cpp eval/test_tracking_eval.cpp
   robustness/test_robustness.cpp robustness/test_robustness_limits.cpp)
 # White-box tests of the OpenCL glue, built only with OpenCL.
 set(PARVIS_OPENCL_TEST_SOURCES runtime/test_opencl_runtime.cpp runtime/test_opencl_faults.cpp)

@@ -48,11 +48,12 @@ struct ObstacleMeasurement {
 // How far an RGB-D ball centre is off, by the geometry of the sensor. Along the ray from the
 // camera: sigma = axial_mm + axial_mm_per_m2 * (range / 1 m)^2 (a time-of-flight camera's depth
 // error grows with the square of the range); across it: the pixel error seen at that range,
-// lateral_px * range / focal_px. Defaults: measured on the simulator's Kinect v2 frames through
-// BallDetector (docs/pipelines/tracking.md), so they include the detector's own scatter.
+// lateral_px * range / focal_px, never below axial_mm. The defaults are about three times what
+// BallDetector's centres scatter on the simulator's Kinect v2 frames (2-3 mm along the ray and 1.5-3
+// mm across at 2-3 m, docs/pipelines/tracking.md): a real sensor is noisier than the simulated one.
 struct RgbdNoiseModel {
-  double axial_mm = 8;
-  double axial_mm_per_m2 = 4;
+  double axial_mm = 3;
+  double axial_mm_per_m2 = 1;
   double lateral_px = 1.0;
   double focal_px = 366;  // Kinect v2 depth camera
 
@@ -64,7 +65,9 @@ struct RgbdNoiseModel {
 // frame, mm): the model's axial variance along the ray, its lateral variance across it.
 Eigen::Matrix3d rgbd_ball_covariance(const Eigen::Vector3d& ball_robot, const Eigen::Vector3d& camera_robot,
                                      const RgbdNoiseModel& noise = {});
-// A BallDetector detection as a measurement.
+// A BallDetector detection as a measurement. A ball partly hidden (by a robot, the image's edge)
+// shows fewer pixels than a whole one and its visible centre is off the true one: the standard
+// deviations grow by (expected_pixels / pixels)^2 (at most 100x) when it shows fewer.
 BallMeasurement ball_measurement(const BallDetection& detection, const Eigen::Vector3d& camera_robot,
                                  const RgbdNoiseModel& noise = {});
 

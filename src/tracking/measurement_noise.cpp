@@ -64,6 +64,13 @@ BallMeasurement ball_measurement(const BallDetection& detection, const Eigen::Ve
   BallMeasurement m;
   m.position_mm = detection.robot.cast<double>();
   m.covariance = rgbd_ball_covariance(m.position_mm, camera_robot, noise);
+  if (detection.pixels > 0 && detection.expected_pixels > detection.pixels) {
+    // The centre's offset grows faster than the hidden share: a ball half hidden is off by about a
+    // quarter of its diameter, a sliver by nearly half of it. Hence the square.
+    const double ratio = static_cast<double>(detection.expected_pixels) / static_cast<double>(detection.pixels);
+    const double scale = std::min(100.0, ratio * ratio);
+    m.covariance *= scale * scale;
+  }
   return m;
 }
 
