@@ -82,13 +82,15 @@ run_asan() {
   # One process per core, each a GTest shard: a process per test cost 0.3 s of start-up each under
   # ASan, and one long process also lets LeakSanitizer see what outlives a single test. A finding
   # follows the "[ RUN ]" line of its test in the shard's log.
-  # PaperExperiments and SimNoise are statistics over many rendered frames through code the other
-  # simulator and perception tests run once each; under ASan they took 3 of CI's minutes.
+  # PaperExperiments, SimNoise and TrackingEval are statistics over many rendered frames through code
+  # the other simulator, perception and tracker tests run once each; under ASan the first two took 3
+  # of CI's minutes, and TrackingEval renders 546 full frames (the trackers' own tests, the
+  # sequences' tests and fuzz_ball_tracker run here).
   local t0=$SECONDS logs pids=() failed=0 shard
   logs="$(mktemp -d)"
   for ((shard = 0; shard < jobs; shard++)); do
     GTEST_TOTAL_SHARDS="$jobs" GTEST_SHARD_INDEX="$shard" "$asan_dir/tests/parvis_tests" \
-      --gtest_filter='-PaperExperiments.*:SimNoise.*' > "$logs/shard$shard.log" 2>&1 &
+      --gtest_filter='-PaperExperiments.*:SimNoise.*:TrackingEval.*' > "$logs/shard$shard.log" 2>&1 &
     pids+=($!)
   done
   for ((shard = 0; shard < jobs; shard++)); do
@@ -120,7 +122,7 @@ run_tsan() {
   local slow_variants='RegistrationTest.MatchesOracleOnSyntheticScenes/*:RegistrationTest.U16DepthAndEveryColourFormat/*'
   slow_variants+=':RegistrationTest.FusedClassMaskEqualsLutOnRegisteredColour/*'
   timed "tsan tests" "$dir/tests/parvis_tests" \
-    --gtest_filter="-*RealData*:SimNoise.*:PaperExperiments.*:$slow_variants"
+    --gtest_filter="-*RealData*:SimNoise.*:PaperExperiments.*:TrackingEval.*:$slow_variants"
 }
 
 run_fuzz() {

@@ -68,15 +68,13 @@ void fly(BallState& s, double t, const BallPhysics& physics) {
 
 void BallPhysics::validate(const char* function, const char* prefix) const {
   using detail::require_field;
-  require_field(std::isfinite(radius_mm) && radius_mm > 0, function, prefix, "radius_mm", "must be finite and > 0");
-  require_field(std::isfinite(gravity_mmps2) && gravity_mmps2 > 0, function, prefix, "gravity_mmps2",
-                "must be finite and > 0");
-  require_field(std::isfinite(rolling_deceleration_mmps2) && rolling_deceleration_mmps2 >= 0, function, prefix,
-                "rolling_deceleration_mmps2", "must be finite and >= 0");
+  using detail::require_finite_scalar;
+  require_finite_scalar(radius_mm, function, prefix, "radius_mm", true);
+  require_finite_scalar(gravity_mmps2, function, prefix, "gravity_mmps2", true);
+  require_finite_scalar(rolling_deceleration_mmps2, function, prefix, "rolling_deceleration_mmps2", false);
   require_field(restitution >= 0 && restitution < 1, function, prefix, "restitution", "must be in [0, 1)");
   require_field(bounce_friction >= 0 && bounce_friction <= 1, function, prefix, "bounce_friction", "must be in [0, 1]");
-  require_field(std::isfinite(min_bounce_speed_mmps) && min_bounce_speed_mmps > 0, function, prefix,
-                "min_bounce_speed_mmps", "must be finite and > 0");
+  require_finite_scalar(min_bounce_speed_mmps, function, prefix, "min_bounce_speed_mmps", true);
 }
 
 BallState propagate_ball(const BallState& state, double dt_s, const BallPhysics& physics) {

@@ -128,22 +128,17 @@ void ObstacleTracker::start_track(const Eigen::Vector2d& z, const Eigen::Matrix2
 void ObstacleTracker::update(double time_s, const GroundPose& robot, const ObstacleMeasurement* measurements,
                              std::size_t count) {
   constexpr const char* fn = "ObstacleTracker::update";
-  detail::require(std::isfinite(time_s), fn, "time_s", "must be finite");
-  detail::require(!started_ || time_s > time_s_, fn, "time_s", [&] {
-    return "must be later than the last update's " + std::to_string(time_s_) + ", got " + std::to_string(time_s);
-  });
-  detail::require(std::isfinite(robot.x_mm) && std::isfinite(robot.y_mm) && std::isfinite(robot.heading), fn, "robot",
-                  "pose must be finite");
+  detail::require_time_and_pose(time_s, started_, time_s_, robot.x_mm, robot.y_mm, robot.heading, fn);
   detail::require(count <= static_cast<std::size_t>(config_.max_measurements), fn, "measurements", [&] {
     return "are " + std::to_string(count) + ", more than config.max_measurements " +
            std::to_string(config_.max_measurements);
   });
   detail::require(count == 0 || measurements != nullptr, fn, "measurements", "is null with a count above 0");
   for (std::size_t i = 0; i < count; ++i) {
-    detail::require_element(measurements[i].position_mm.allFinite(), fn, "measurements", i,
-                            "position_mm is not finite");
-    detail::require_element(detail::is_covariance<2>(measurements[i].covariance), fn, "measurements", i,
-                            "covariance is not symmetric positive definite");
+    detail::require_element(detail::plausible_position(measurements[i].position_mm), fn, "measurements", i,
+                            "position_mm is not finite or more than 1 km from the robot");
+    detail::require_element(detail::plausible_covariance<2>(measurements[i].covariance), fn, "measurements", i,
+                            "covariance is not symmetric positive definite with variances up to 1e12");
   }
 
   if (started_) {

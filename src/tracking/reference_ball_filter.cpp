@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 
 #include "parvis/error.hpp"
+#include "tracking/tracking_checks.hpp"
 
 namespace parvis {
 namespace {
@@ -16,14 +17,9 @@ constexpr double measurement_noise = 1e-1;
 
 void ReferenceBallFilter::update(double time_s, const GroundPose& robot, const BallMeasurement* measurement) {
   constexpr const char* fn = "ReferenceBallFilter::update";
-  detail::require(std::isfinite(time_s), fn, "time_s", "must be finite");
-  detail::require(!started_ || time_s > time_s_, fn, "time_s", [&] {
-    return "must be later than the last update's " + std::to_string(time_s_) + ", got " + std::to_string(time_s);
-  });
-  detail::require(std::isfinite(robot.x_mm) && std::isfinite(robot.y_mm) && std::isfinite(robot.heading), fn, "robot",
-                  "pose must be finite");
-  detail::require(measurement == nullptr || measurement->position_mm.allFinite(), fn, "measurement",
-                  "position_mm is not finite");
+  detail::require_time_and_pose(time_s, started_, time_s_, robot.x_mm, robot.y_mm, robot.heading, fn);
+  detail::require(measurement == nullptr || detail::plausible_position(measurement->position_mm), fn, "measurement",
+                  "position_mm is not finite or more than 1 km from the robot");
   if (!started_) {
     if (measurement == nullptr) return;  // nothing to start from
     const Eigen::Vector3d z = robot.to_ground(measurement->position_mm) / 1000.0;

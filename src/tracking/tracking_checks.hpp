@@ -26,15 +26,48 @@ bool is_covariance(const Eigen::Matrix<double, N, N>& m) {
   return llt.info() == Eigen::Success;
 }
 
+// Every scalar a tracker takes is bounded as well as finite: squares and fourth powers of it
+// (covariances over a time step) must stay finite in double. 1e9 is beyond any physical value in
+// millimetres and seconds that a robot meets (1000 km, 31 years).
+constexpr double max_tracking_value = 1e9;
+
 inline void require_finite_scalar(double value, const char* function, const char* prefix, const char* field,
                                   bool positive) {
-  require_field(std::isfinite(value) && (positive ? value > 0 : value >= 0), function, prefix, field, [&] {
-    return std::string(positive ? "must be finite and > 0, got " : "must be finite and >= 0, got ") +
-           std::to_string(value);
-  });
+  require_field(std::isfinite(value) && (positive ? value > 0 : value >= 0) && value <= max_tracking_value, function,
+                prefix, field, [&] {
+                  return std::string(positive ? "must be > 0" : "must be >= 0") + " and at most 1e9, got " +
+                         std::to_string(value);
+                });
 }
 
+// A time or a pose coordinate: finite and within +-1e9.
+inline bool within_tracking_range(double value) { return std::abs(value) <= max_tracking_value; }
+
 // "<function>: <array>[<index>].<problem>" unless the condition holds.
+// The checks every tracker's update makes of its clock and pose.
+inline void require_time_and_pose(double time_s, bool started, double last_time_s, double x_mm, double y_mm,
+                                  double heading, const char* function) {
+  require(within_tracking_range(time_s), function, "time_s", "must be finite and within +-1e9 s");
+  require(!started || time_s > last_time_s, function, "time_s", [&] {
+    return "must be later than the last update's " + std::to_string(last_time_s) + ", got " + std::to_string(time_s);
+  });
+  require(within_tracking_range(x_mm) && within_tracking_range(y_mm) && within_tracking_range(heading), function,
+          "robot", "pose must be finite and within +-1e9 (mm, rad)");
+}
+
+// A measurement's position: within 1 km of the robot (no camera sees farther; and so that the
+// squares in the filter stay finite).
+template <typename Vector>
+bool plausible_position(const Vector& position_mm) {
+  return position_mm.allFinite() && position_mm.cwiseAbs().maxCoeff() <= 1e6;
+}
+
+// A measurement covariance: a covariance, with variances at most (1 km)^2.
+template <int N>
+bool plausible_covariance(const Eigen::Matrix<double, N, N>& m) {
+  return is_covariance<N>(m) && m.diagonal().maxCoeff() <= 1e12;
+}
+
 inline void require_element(bool condition, const char* function, const char* array, std::size_t index,
                             const char* problem) {
   if (!condition) throw_error(std::string(function) + ": " + array + "[" + std::to_string(index) + "]." + problem);

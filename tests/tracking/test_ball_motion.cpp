@@ -149,7 +149,7 @@ TEST(BallMotion, LineCrossingMatchesTheStateAtThatTime) {
 TEST(BallMotion, BadPhysicsIsRefusedNamingTheField) {
   BallPhysics ph;
   ph.rolling_deceleration_mmps2 = -1;
-  EXPECT_ERROR_WITH(ph.validate("f"), "f: physics.rolling_deceleration_mmps2 must be finite and >= 0");
+  EXPECT_ERROR_WITH(ph.validate("f"), "f: physics.rolling_deceleration_mmps2 must be >= 0 and at most 1e9");
   ph = {};
   ph.restitution = 1;
   EXPECT_ERROR_WITH(ph.validate("f"), "physics.restitution must be in [0, 1)");

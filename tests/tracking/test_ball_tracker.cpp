@@ -315,6 +315,18 @@ TEST(BallTracker, BadInputIsRefusedAndTheStateKept) {
   two[1].covariance = Eigen::Matrix3d::Identity() * NAN;
   EXPECT_ERROR_WITH(tracker.update(last + 1, {}, two), "measurements[1].covariance");
   EXPECT_ERROR_WITH(tracker.update(last + 1, {}, nullptr, 1), "measurements is null");
+  // Values whose squares would overflow a covariance: refused, not turned into NaN state.
+  bad = m;
+  bad.position_mm.x() = 2e6;
+  EXPECT_ERROR_WITH(tracker.update(last + 1, {}, &bad, 1), "measurements[0].position_mm is not finite or more than 1 km");
+  bad = m;
+  bad.covariance *= 1e11;
+  EXPECT_ERROR_WITH(tracker.update(last + 1, {}, &bad, 1), "variances up to 1e12");
+  EXPECT_ERROR_WITH(tracker.update(2e9, {}, &m, 1), "time_s must be finite and within +-1e9 s");
+  EXPECT_ERROR_WITH(tracker.update(last + 1, {1e10, 0, 0}, &m, 1), "robot pose must be finite and within +-1e9");
+  parvis::BallTrackerConfig huge;
+  huge.kick_speed_sigma_mmps = 1e200;
+  EXPECT_ERROR_WITH(BallTracker{huge}, "config.kick_speed_sigma_mmps must be >= 0 and at most 1e9");
   std::vector<BallMeasurement> many(33, m);
   EXPECT_ERROR_WITH(tracker.update(last + 1, {}, many), "measurements are 33, more than config.max_measurements 32");
   EXPECT_EQ(snapshot(tracker), before);
@@ -328,10 +340,10 @@ TEST(BallTracker, BadInputIsRefusedAndTheStateKept) {
 TEST(BallTracker, BadConfigIsRefusedNamingTheField) {
   parvis::BallTrackerConfig c;
   c.rolling_noise_mmps2 = -1;
-  EXPECT_ERROR_WITH(BallTracker{c}, "BallTracker: config.rolling_noise_mmps2 must be finite and > 0, got -1");
+  EXPECT_ERROR_WITH(BallTracker{c}, "BallTracker: config.rolling_noise_mmps2 must be > 0 and at most 1e9, got -1");
   c = {};
   c.physics.rolling_deceleration_mmps2 = -5;
-  EXPECT_ERROR_WITH(BallTracker{c}, "BallTracker: config.physics.rolling_deceleration_mmps2 must be finite and >= 0");
+  EXPECT_ERROR_WITH(BallTracker{c}, "BallTracker: config.physics.rolling_deceleration_mmps2 must be >= 0 and at most 1e9");
   c = {};
   c.physics.restitution = 1.5;
   EXPECT_ERROR_WITH(BallTracker{c}, "config.physics.restitution");

@@ -123,7 +123,7 @@ TEST(ObstacleTracker, BadInputIsRefusedAndTheStateKept) {
   EXPECT_EQ(tracker.time_s(), last);
   parvis::ObstacleTrackerConfig c;
   c.acceleration_noise_mmps2 = -3;
-  EXPECT_ERROR_WITH(ObstacleTracker{c}, "ObstacleTracker: config.acceleration_noise_mmps2 must be finite and > 0");
+  EXPECT_ERROR_WITH(ObstacleTracker{c}, "ObstacleTracker: config.acceleration_noise_mmps2 must be > 0 and at most 1e9");
   c = {};
   c.max_unseen_s = NAN;
   EXPECT_ERROR_WITH(ObstacleTracker{c}, "config.max_unseen_s");
@@ -149,7 +149,7 @@ TEST(MeasurementNoise, RgbdCovarianceIsAxialAlongTheRayAndLateralAcross) {
   EXPECT_ERROR_WITH(parvis::rgbd_ball_covariance(ball, camera, bad), "rgbd_ball_covariance: noise.focal_px");
   bad = {};
   bad.axial_mm = -1;
-  EXPECT_ERROR_WITH(parvis::rgbd_ball_covariance(ball, camera, bad), "noise.axial_mm must be finite and >= 0");
+  EXPECT_ERROR_WITH(parvis::rgbd_ball_covariance(ball, camera, bad), "noise.axial_mm must be >= 0 and at most 1e9");
   EXPECT_ERROR_WITH(parvis::rgbd_ball_covariance({NAN, 0, 0}, camera, noise), "ball_robot must be finite");
 }
 
@@ -185,7 +185,7 @@ TEST(MeasurementNoise, ColourCovarianceIsThePixelNoiseThroughTheCamera) {
   // Above the horizon: no measurement.
   EXPECT_FALSE(parvis::colour_ball_measurement(camera, 320, 10, 110).has_value());
   EXPECT_FALSE(parvis::colour_ball_measurement(parvis::ColourCamera(), 320, 400, 110).has_value());
-  EXPECT_ERROR_WITH(parvis::colour_ball_measurement(camera, 320, 400, 110, -1), "pixel_sigma must be finite and > 0");
+  EXPECT_ERROR_WITH(parvis::colour_ball_measurement(camera, 320, 400, 110, -1), "pixel_sigma must be > 0 and at most 1e9");
 }
 
 TEST(MeasurementNoise, ObstacleAndBallDetectionsBecomeMeasurements) {
