@@ -70,4 +70,7 @@ if(PARVIS_BUILD_EXAMPLES)
   endif()
   add_test(NAME DemoColourOnly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/demo_colour.sh $<TARGET_FILE:parvis_demo>
                                        $<TARGET_FILE:parvis_colour_eval> ${colour_data})
+  # The tracking evaluation tool on one built-in sequence and one sequence file.
+  add_test(NAME TrackingEvalCli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/tracking_eval_cli.sh
+                                        $<TARGET_FILE:parvis_tracking_eval>)
 endif()
