@@ -83,8 +83,12 @@ void predict_free(BallTracker::Filter& f, double dt, const BallTrackerConfig& c)
   const BallState before = as_state(f.x, true);
   const BallState after = propagate_ball(before, dt, c.physics);
   Mat6 F = constant_velocity(dt);
-  // A bounce turns the vertical speed and shortens the horizontal one: so do its errors.
-  if (after.velocity_mmps.z() > before.velocity_mmps.z() + 1e-9) {
+  // A bounce turns the vertical speed and shortens the horizontal one: so do its errors. A ball
+  // that merely rests on the ground is not bouncing, and its errors propagate freely: that is what
+  // lets the model take a kick.
+  const double t_contact = *time_to_touchdown(before, c.physics);
+  const double vz_in = before.velocity_mmps.z() - c.physics.gravity_mmps2 * t_contact;
+  if (t_contact <= dt && -vz_in >= c.physics.min_bounce_speed_mmps) {
     F.row(5) *= -c.physics.restitution;
     F.row(3) *= c.physics.bounce_friction;
     F.row(4) *= c.physics.bounce_friction;

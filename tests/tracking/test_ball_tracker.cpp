@@ -123,6 +123,45 @@ TEST(BallTracker, ALobIsInTheAirAndItsLandingIsPredicted) {
   }
 }
 
+// A ball that has rolled long enough for its track to be sure of it, then is chipped into the air:
+// the same track follows it into the flight (the kick's velocity uncertainty on entering the free
+// model), knows it is in the air within a few frames, and predicts where it comes down.
+TEST(BallTracker, ARollingBallKickedIntoALobKeepsItsTrack) {
+  const parvis::BallPhysics physics;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    std::mt19937 rng(seed);
+    BallTracker tracker;
+    const auto rolling_part = parvis_test::ball_sequence(rolling_ball({3000, -1000, 110}, {0, 500, 0}), 1.5, physics);
+    for (const TruthFrame& f : rolling_part) {
+      const BallMeasurement m = parvis_test::measure(f, rng);
+      tracker.update(f.time_s, f.robot, &m, 1);
+    }
+    ASSERT_NE(tracker.ball(), nullptr);
+    EXPECT_FALSE(tracker.ball()->in_air);
+    BallState kicked = rolling_part.back().ball;
+    kicked.velocity_mmps = {-1500, 800, 4000};
+    kicked.in_air = true;
+    auto flight = parvis_test::ball_sequence(kicked, 0.6, physics);
+    int in_air_from = -1;
+    for (std::size_t i = 1; i < flight.size(); ++i) {
+      TruthFrame f = flight[i];
+      f.time_s = rolling_part.back().time_s + (f.time_s - flight.front().time_s);
+      const BallMeasurement m = parvis_test::measure(f, rng);
+      tracker.update(f.time_s, f.robot, &m, 1);
+      ASSERT_NE(tracker.ball(), nullptr) << seed << " frame " << i;
+      EXPECT_EQ(tracker.ball()->id, 1) << seed << " frame " << i << ": the kick started a new track";
+      if (in_air_from < 0 && tracker.ball()->in_air) in_air_from = static_cast<int>(i);
+    }
+    EXPECT_GE(in_air_from, 1) << seed;
+    EXPECT_LE(in_air_from, 4) << seed;
+    const auto landing = tracker.landing();
+    ASSERT_TRUE(landing.has_value()) << seed;
+    const double touchdown = *parvis::time_to_touchdown(kicked, physics);
+    const Eigen::Vector3d truth = parvis::propagate_ball(kicked, touchdown - 1e-9, physics).position_mm;
+    EXPECT_LT((landing->position_mm - truth).head<2>().norm(), 150) << seed;
+  }
+}
+
 TEST(BallTracker, OneFrameFalsePositivesNeverBecomeTracks) {
   const parvis::BallPhysics physics;
   std::mt19937 rng(11);
@@ -318,7 +357,8 @@ TEST(BallTracker, BadInputIsRefusedAndTheStateKept) {
   // Values whose squares would overflow a covariance: refused, not turned into NaN state.
   bad = m;
   bad.position_mm.x() = 2e6;
-  EXPECT_ERROR_WITH(tracker.update(last + 1, {}, &bad, 1), "measurements[0].position_mm is not finite or more than 1 km");
+  EXPECT_ERROR_WITH(tracker.update(last + 1, {}, &bad, 1),
+                    "measurements[0].position_mm is not finite or more than 1 km");
   bad = m;
   bad.covariance *= 1e11;
   EXPECT_ERROR_WITH(tracker.update(last + 1, {}, &bad, 1), "variances up to 1e12");
@@ -343,7 +383,8 @@ TEST(BallTracker, BadConfigIsRefusedNamingTheField) {
   EXPECT_ERROR_WITH(BallTracker{c}, "BallTracker: config.rolling_noise_mmps2 must be > 0 and at most 1e9, got -1");
   c = {};
   c.physics.rolling_deceleration_mmps2 = -5;
-  EXPECT_ERROR_WITH(BallTracker{c}, "BallTracker: config.physics.rolling_deceleration_mmps2 must be >= 0 and at most 1e9");
+  EXPECT_ERROR_WITH(BallTracker{c},
+                    "BallTracker: config.physics.rolling_deceleration_mmps2 must be >= 0 and at most 1e9");
   c = {};
   c.physics.restitution = 1.5;
   EXPECT_ERROR_WITH(BallTracker{c}, "config.physics.restitution");
