@@ -43,13 +43,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   double time = in.pick(-100, 100);
   for (int frame = in.pick(1, 64); frame > 0; --frame) {
     time += in.pick(0, 9) == 0 ? value(in) : in.pick(0, 200) / 1000.0;
-    const parvis::GroundPose robot{in.pick(0, 3) ? in.pick(-5000, 5000) : value(in), in.pick(-5000, 5000),
-                                   in.pick(0, 3) ? in.pick(-314, 314) / 100.0 : value(in)};
+    parvis::GroundPose robot;
+    robot.x_mm = in.pick(0, 3) ? in.pick(-5000, 5000) : value(in);
+    robot.y_mm = in.pick(-5000, 5000);
+    robot.heading = in.pick(0, 3) ? in.pick(-314, 314) / 100.0 : value(in);
     std::vector<parvis::BallMeasurement> ms(static_cast<std::size_t>(in.pick(0, 5)));
     std::vector<parvis::ObstacleMeasurement> os(ms.size());
     for (std::size_t i = 0; i < ms.size(); ++i) {
       const bool wild = in.pick(0, 5) == 0;
-      ms[i].position_mm = {wild ? value(in) : in.pick(0, 6000), in.pick(-3000, 3000), in.pick(0, 2000)};
+      ms[i].position_mm.x() = wild ? value(in) : in.pick(0, 6000);
+      ms[i].position_mm.y() = in.pick(-3000, 3000);
+      ms[i].position_mm.z() = in.pick(0, 2000);
       if (wild) ms[i].covariance(in.pick(0, 2), in.pick(0, 2)) = value(in);
       os[i].position_mm = ms[i].position_mm.head<2>();
       if (wild) os[i].covariance(in.pick(0, 1), in.pick(0, 1)) = value(in);
