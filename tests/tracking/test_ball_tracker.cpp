@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -61,31 +62,42 @@ Errors run(const std::vector<TruthFrame>& frames, unsigned seed, BallTracker& tr
   return {parvis_test::rms(raw), parvis_test::rms(tracked), parvis_test::rms(velocity), parvis_test::rms(ref)};
 }
 
-TEST(BallTracker, RollingBallsAreTrackedToHalfTheMeasurementError) {
-  const parvis::BallPhysics physics;
-  for (unsigned seed = 1; seed <= 5; ++seed) {
+// The ratio of the tracker's RMS position error to the measurements', over several noise draws:
+// each draw's ratio stays below `each`, their mean below `mean`. A single draw's ratio varies by
+// a few percent with the noise, and by less between compilers.
+void expect_error_ratio(const std::vector<TruthFrame>& frames, double each, double mean) {
+  double sum = 0;
+  const unsigned seeds = 8;
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
     BallTracker tracker;
-    const auto frames = parvis_test::ball_sequence(rolling_ball({3500, -1500, 110}, {-300, 1000, 0}), 3.0, physics);
     const Errors e = run(frames, seed, tracker);
-    EXPECT_LT(e.tracker_position, 0.5 * e.raw_position) << seed;
+    const double ratio = e.tracker_position / e.raw_position;
+    std::printf("[ tracking ] seed %u: tracker %.2f mm, measurements %.2f mm (%.2fx), velocity %.1f mm/s\n", seed,
+                e.tracker_position, e.raw_position, ratio, e.tracker_velocity);
+    EXPECT_LT(ratio, each) << seed;
     EXPECT_LT(e.tracker_velocity, 100) << seed;
     EXPECT_LT(e.tracker_position, e.reference_position) << seed;
     ASSERT_NE(tracker.ball(), nullptr);
     EXPECT_FALSE(tracker.ball()->in_air);
     EXPECT_EQ(tracker.ball()->id, 1);
+    sum += ratio;
   }
+  EXPECT_LT(sum / seeds, mean);
+}
+
+TEST(BallTracker, RollingBallsAreTrackedToHalfTheMeasurementError) {
+  const parvis::BallPhysics physics;
+  expect_error_ratio(parvis_test::ball_sequence(rolling_ball({3500, -1500, 110}, {-300, 1000, 0}), 3.0, physics), 0.5,
+                     0.45);
 }
 
 TEST(BallTracker, AMovingTurningObserverDoesNotMoveTheBall) {
   const parvis::BallPhysics physics;
   parvis::GroundPose start{-500, 300, 0.4};
   const parvis::GroundPose per_frame{40, 0, 0.02};  // 1.2 m/s forward, turning 0.6 rad/s
-  const auto frames =
-      parvis_test::ball_sequence(rolling_ball({3000, 1500, 110}, {-800, -400, 0}), 3.0, physics, 30, start, per_frame);
-  BallTracker tracker;
-  const Errors e = run(frames, 3, tracker);
-  EXPECT_LT(e.tracker_position, 0.5 * e.raw_position);
-  EXPECT_LT(e.tracker_velocity, 100);
+  expect_error_ratio(
+      parvis_test::ball_sequence(rolling_ball({3000, 1500, 110}, {-800, -400, 0}), 3.0, physics, 30, start, per_frame),
+      0.6, 0.5);
 }
 
 TEST(BallTracker, ALobIsInTheAirAndItsLandingIsPredicted) {
