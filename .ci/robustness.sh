@@ -21,6 +21,9 @@ fuzz_seconds="${PARVIS_FUZZ_SECONDS:-20}"
 # so a CI verdict does not depend on luck and a finding reproduces. PARVIS_FUZZ_SEED=0 picks a new
 # seed each run, for fuzzing by hand.
 fuzz_seed="${PARVIS_FUZZ_SEED:-1}"
+# Rendering-only sequence tests that the sanitizer runs leave out (see run_asan).
+rendered_sequences='SimSequence.EveryTrackedObjectIsInView:SimSequence.PassBehindRobotHidesTheBallForAboutOneSecond'
+rendered_sequences+=':SimSequence.EverySequenceInColourAtAFewFrames:SimSequence.OneFullColourFrameTime'
 start_all=$SECONDS
 
 packages=(cmake make clang libclang-rt-14-dev llvm pkg-config libopencv-dev libeigen3-dev libtbb-dev
@@ -85,12 +88,14 @@ run_asan() {
   # PaperExperiments, SimNoise and TrackingEval are statistics over many rendered frames through code
   # the other simulator, perception and tracker tests run once each; under ASan the first two took 3
   # of CI's minutes, and TrackingEval renders 546 full frames (the trackers' own tests, the
-  # sequences' tests and fuzz_ball_tracker run here).
+  # sequences' tests and fuzz_ball_tracker run here). The four SimSequence tests that render whole
+  # sequences only check where the built-in scenes put their objects; the renderer they use is run
+  # under both sanitizers by SimGeometry and SimDeterminism (they cost 41 s under TSan).
   local t0=$SECONDS logs pids=() failed=0 shard
   logs="$(mktemp -d)"
   for ((shard = 0; shard < jobs; shard++)); do
     GTEST_TOTAL_SHARDS="$jobs" GTEST_SHARD_INDEX="$shard" "$asan_dir/tests/parvis_tests" \
-      --gtest_filter='-PaperExperiments.*:SimNoise.*:TrackingEval.*' > "$logs/shard$shard.log" 2>&1 &
+      --gtest_filter="-PaperExperiments.*:SimNoise.*:TrackingEval.*:$rendered_sequences" > "$logs/shard$shard.log" 2>&1 &
     pids+=($!)
   done
   for ((shard = 0; shard < jobs; shard++)); do
@@ -122,7 +127,7 @@ run_tsan() {
   local slow_variants='RegistrationTest.MatchesOracleOnSyntheticScenes/*:RegistrationTest.U16DepthAndEveryColourFormat/*'
   slow_variants+=':RegistrationTest.FusedClassMaskEqualsLutOnRegisteredColour/*'
   timed "tsan tests" "$dir/tests/parvis_tests" \
-    --gtest_filter="-*RealData*:SimNoise.*:PaperExperiments.*:TrackingEval.*:$slow_variants"
+    --gtest_filter="-*RealData*:SimNoise.*:PaperExperiments.*:TrackingEval.*:$rendered_sequences:$slow_variants"
 }
 
 run_fuzz() {
