@@ -115,20 +115,18 @@ class BallTracker {
   };
 
  private:
-  struct Pair {
-    double cost;
-    int track, measurement;
-  };
   void predict_tracks(double dt);
   void start_track(const Eigen::Vector3d& z, const Eigen::Matrix3d& R, double time_s);
-  void publish(Track& t, double time_s) const;
+  void correct_track(Track& t, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
+  void publish(Track& t) const;
   const Track* best() const;
+  detail::TrackRules rules() const;
 
   BallTrackerConfig config_;
   std::vector<Track> tracks_;
   std::vector<Eigen::Vector3d> z_;  // this frame's measurements in the ground frame
   std::vector<Eigen::Matrix3d> R_;
-  std::vector<Pair> pairs_;
+  std::vector<detail::GatedPair> pairs_;
   std::vector<char> measurement_used_;
   double time_s_ = 0;
   bool started_ = false;

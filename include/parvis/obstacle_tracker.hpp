@@ -69,17 +69,14 @@ class ObstacleTracker {
   };
 
  private:
-  struct Pair {
-    double cost;
-    int track, measurement;
-  };
   void start_track(const Eigen::Vector2d& z, const Eigen::Matrix2d& R, double time_s, int index);
+  detail::TrackRules rules() const;
 
   ObstacleTrackerConfig config_;
   std::vector<Track> tracks_;
   std::vector<Eigen::Vector2d> z_;
   std::vector<Eigen::Matrix2d> R_;
-  std::vector<Pair> pairs_;
+  std::vector<detail::GatedPair> pairs_;
   std::vector<char> measurement_used_;
   double time_s_ = 0;
   bool started_ = false;

@@ -90,4 +90,18 @@ struct ObstacleNoiseModel {
 };
 ObstacleMeasurement obstacle_measurement(const ObstacleDetection& detection, const ObstacleNoiseModel& noise = {});
 
+namespace detail {
+// The trackers' shared bookkeeping (src/tracking/track_table.hpp); here only because their classes
+// hold vectors of it.
+struct GatedPair {
+  double cost;  // squared Mahalanobis distance
+  int track, measurement;
+};
+struct TrackRules {
+  int confirm_hits;
+  int tentative_misses;
+  double max_unseen_s;
+};
+}  // namespace detail
+
 }  // namespace parvis

@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "parvis/error.hpp"
+#include "tracking/track_table.hpp"
 #include "tracking/tracking_checks.hpp"
 
 namespace parvis {
@@ -215,17 +216,9 @@ void BallTracker::predict_tracks(double dt) {
 }
 
 void BallTracker::start_track(const Eigen::Vector3d& z, const Eigen::Matrix3d& R, double time_s) {
-  if (static_cast<int>(tracks_.size()) >= config_.max_tracks) {
-    // Give the slot of the weakest tentative track to the new one; confirmed tracks keep theirs.
-    auto weakest = tracks_.end();
-    for (auto it = tracks_.begin(); it != tracks_.end(); ++it)
-      if (!it->out.confirmed && (weakest == tracks_.end() || it->out.hits < weakest->out.hits)) weakest = it;
-    if (weakest == tracks_.end()) {
-      ++dropped_;
-      return;
-    }
-    *weakest = tracks_.back();
-    tracks_.pop_back();
+  if (!detail::make_room(tracks_, config_.max_tracks)) {
+    ++dropped_;
+    return;
   }
   Track t;
   Filter f;
@@ -242,15 +235,11 @@ void BallTracker::start_track(const Eigen::Vector3d& z, const Eigen::Matrix3d& R
   const bool high = z.z() - config_.physics.radius_mm > 3 * height_sigma;
   t.mu[rolling] = high ? 0.1 : 0.9;
   t.mu[free_model] = 1.0 - t.mu[rolling];
-  t.out.id = next_id_++;
-  t.out.hits = 1;
-  t.out.frames = 1;
-  t.out.first_seen_s = t.out.last_seen_s = time_s;
-  t.out.confirmed = config_.confirm_hits <= 1;
+  detail::start_record(t.out, next_id_++, time_s, rules());
   tracks_.push_back(t);
 }
 
-void BallTracker::publish(Track& t, double time_s) const {
+void BallTracker::publish(Track& t) const {
   BallTrack& o = t.out;
   Vec6 x = t.mu[0] * t.model[0].x + t.mu[1] * t.model[1].x;
   Mat6 P = Mat6::Zero();
@@ -268,10 +257,6 @@ void BallTracker::publish(Track& t, double time_s) const {
   const double height_sigma = std::sqrt(std::max(0.0, f.P(2, 2)));
   o.in_air = o.free_probability > config_.in_air_probability &&
              (height > 2 * height_sigma + rolling_height_sigma_mm || f.x(5) > config_.physics.min_bounce_speed_mmps);
-  const double seen_share = static_cast<double>(o.hits) / std::max(1, o.frames);
-  const double recency =
-      config_.max_unseen_s > 0 ? std::max(0.0, 1.0 - (time_s - o.last_seen_s) / config_.max_unseen_s) : 1.0;
-  o.confidence = seen_share * recency;
 }
 
 void BallTracker::update(double time_s, const GroundPose& robot, const BallMeasurement* measurements,
@@ -279,17 +264,7 @@ void BallTracker::update(double time_s, const GroundPose& robot, const BallMeasu
   constexpr const char* fn = "BallTracker::update";
   // Every check first: a refused call leaves the tracker as it was.
   detail::require_time_and_pose(time_s, started_, time_s_, robot.x_mm, robot.y_mm, robot.heading, fn);
-  detail::require(count <= static_cast<std::size_t>(config_.max_measurements), fn, "measurements", [&] {
-    return "are " + std::to_string(count) + ", more than config.max_measurements " +
-           std::to_string(config_.max_measurements);
-  });
-  detail::require(count == 0 || measurements != nullptr, fn, "measurements", "is null with a count above 0");
-  for (std::size_t i = 0; i < count; ++i) {
-    detail::require_element(detail::plausible_position(measurements[i].position_mm), fn, "measurements", i,
-                            "position_mm is not finite or more than 1 km from the robot");
-    detail::require_element(detail::plausible_covariance<3>(measurements[i].covariance), fn, "measurements", i,
-                            "covariance is not symmetric positive definite with variances up to 1e12");
-  }
+  detail::require_measurements<3>(measurements, count, config_.max_measurements, fn);
 
   const double dt = started_ ? time_s - time_s_ : 0.0;
   if (started_) predict_tracks(dt);
@@ -304,7 +279,7 @@ void BallTracker::update(double time_s, const GroundPose& robot, const BallMeasu
     R_.push_back(rotation * measurements[i].covariance * rotation.transpose());
   }
 
-  // Gated pairs, cheapest first: the cost is the smaller Mahalanobis distance of the two models.
+  // Gated pairs: the cost is the smaller Mahalanobis distance of the two models.
   pairs_.clear();
   for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
     for (std::size_t mi = 0; mi < z_.size(); ++mi) {
@@ -313,53 +288,33 @@ void BallTracker::update(double time_s, const GroundPose& robot, const BallMeasu
       if (cost < config_.gate_chi2) pairs_.push_back({cost, static_cast<int>(ti), static_cast<int>(mi)});
     }
   }
-  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
-  measurement_used_.assign(z_.size(), 0);
-  for (Track& t : tracks_) {
-    t.out.frames += 1;
-    t.misses += 1;  // taken back below when a measurement is assigned
-  }
-  for (const Pair& p : pairs_) {
-    Track& t = tracks_[static_cast<std::size_t>(p.track)];
-    if (measurement_used_[static_cast<std::size_t>(p.measurement)] || t.misses == 0) continue;
-    measurement_used_[static_cast<std::size_t>(p.measurement)] = 1;
-    const Eigen::Vector3d& z = z_[static_cast<std::size_t>(p.measurement)];
-    const Eigen::Matrix3d& R = R_[static_cast<std::size_t>(p.measurement)];
-    double likelihood[2];
-    for (int m = 0; m < 2; ++m) {
-      const Innovation in = innovation(t.model[m], z, R);
-      likelihood[m] = in.likelihood;
-      correct(t.model[m], in, R);
-    }
-    pin_to_ground(t.model[rolling], config_.physics.radius_mm);
-    const double total = likelihood[0] * t.mu[0] + likelihood[1] * t.mu[1];
-    if (total > 0 && std::isfinite(total)) {
-      t.mu[0] = likelihood[0] * t.mu[0] / total;
-      t.mu[1] = 1.0 - t.mu[0];
-    }
-    t.mu[0] = std::clamp(t.mu[0], min_model_share, 1.0 - min_model_share);
-    t.mu[1] = 1.0 - t.mu[0];
-    t.misses = 0;
-    t.out.hits += 1;
-    t.out.last_seen_s = time_s;
-    if (t.out.hits >= config_.confirm_hits) t.out.confirmed = true;
-  }
-
-  // Drop what is no longer seen: tentative tracks soon, confirmed ones after max_unseen_s.
-  for (std::size_t i = tracks_.size(); i-- > 0;) {
-    const Track& t = tracks_[i];
-    const bool lost =
-        t.out.confirmed ? time_s - t.out.last_seen_s > config_.max_unseen_s : t.misses > config_.tentative_misses;
-    if (lost) {
-      tracks_[i] = tracks_.back();
-      tracks_.pop_back();
-    }
-  }
+  detail::begin_frame(tracks_);
+  detail::assign_cheapest_first(tracks_, pairs_, measurement_used_, z_.size(), time_s, rules(),
+                                [&](Track& t, std::size_t m) { correct_track(t, z_[m], R_[m]); });
+  detail::drop_lost(tracks_, time_s, rules());
   for (std::size_t mi = 0; mi < z_.size(); ++mi)
     if (!measurement_used_[mi]) start_track(z_[mi], R_[mi], time_s);
-  // Oldest first, so that indices follow the tracks' age whatever the drops did.
-  std::sort(tracks_.begin(), tracks_.end(), [](const Track& a, const Track& b) { return a.out.id < b.out.id; });
-  for (Track& t : tracks_) publish(t, time_s);
+  detail::order_and_rate(tracks_, time_s, rules());
+  for (Track& t : tracks_) publish(t);
+}
+
+void BallTracker::correct_track(Track& t, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
+  double likelihood[2];
+  for (int m = 0; m < 2; ++m) {
+    const Innovation in = innovation(t.model[m], z, R);
+    likelihood[m] = in.likelihood;
+    correct(t.model[m], in, R);
+  }
+  pin_to_ground(t.model[rolling], config_.physics.radius_mm);
+  // Each model's share by the likelihood of the measurement under it.
+  const double total = likelihood[0] * t.mu[0] + likelihood[1] * t.mu[1];
+  if (total > 0 && std::isfinite(total)) t.mu[0] = likelihood[0] * t.mu[0] / total;
+  t.mu[0] = std::clamp(t.mu[0], min_model_share, 1.0 - min_model_share);
+  t.mu[1] = 1.0 - t.mu[0];
+}
+
+detail::TrackRules BallTracker::rules() const {
+  return {config_.confirm_hits, config_.tentative_misses, config_.max_unseen_s};
 }
 
 const BallTracker::Track* BallTracker::best() const {

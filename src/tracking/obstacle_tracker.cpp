@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "parvis/error.hpp"
+#include "tracking/track_table.hpp"
 #include "tracking/tracking_checks.hpp"
 
 namespace parvis {
@@ -100,16 +101,9 @@ Eigen::Vector2d ObstacleTracker::predict(const ObstacleTrack& track, double time
 }
 
 void ObstacleTracker::start_track(const Eigen::Vector2d& z, const Eigen::Matrix2d& R, double time_s, int index) {
-  if (static_cast<int>(tracks_.size()) >= config_.max_tracks) {
-    auto weakest = tracks_.end();
-    for (auto it = tracks_.begin(); it != tracks_.end(); ++it)
-      if (!it->out.confirmed && (weakest == tracks_.end() || it->out.hits < weakest->out.hits)) weakest = it;
-    if (weakest == tracks_.end()) {
-      ++dropped_;
-      return;
-    }
-    *weakest = tracks_.back();
-    tracks_.pop_back();
+  if (!detail::make_room(tracks_, config_.max_tracks)) {
+    ++dropped_;
+    return;
   }
   Track t;
   t.x << z, 0, 0;
@@ -117,29 +111,20 @@ void ObstacleTracker::start_track(const Eigen::Vector2d& z, const Eigen::Matrix2
   t.P.topLeftCorner<2, 2>() = R;
   t.P.bottomRightCorner<2, 2>().diagonal().setConstant(config_.initial_speed_sigma_mmps *
                                                        config_.initial_speed_sigma_mmps);
-  t.out.id = next_id_++;
-  t.out.hits = t.out.frames = 1;
-  t.out.first_seen_s = t.out.last_seen_s = time_s;
-  t.out.confirmed = config_.confirm_hits <= 1;
+  detail::start_record(t.out, next_id_++, time_s, rules());
   t.out.last_measurement = index;
   tracks_.push_back(t);
+}
+
+detail::TrackRules ObstacleTracker::rules() const {
+  return {config_.confirm_hits, config_.tentative_misses, config_.max_unseen_s};
 }
 
 void ObstacleTracker::update(double time_s, const GroundPose& robot, const ObstacleMeasurement* measurements,
                              std::size_t count) {
   constexpr const char* fn = "ObstacleTracker::update";
   detail::require_time_and_pose(time_s, started_, time_s_, robot.x_mm, robot.y_mm, robot.heading, fn);
-  detail::require(count <= static_cast<std::size_t>(config_.max_measurements), fn, "measurements", [&] {
-    return "are " + std::to_string(count) + ", more than config.max_measurements " +
-           std::to_string(config_.max_measurements);
-  });
-  detail::require(count == 0 || measurements != nullptr, fn, "measurements", "is null with a count above 0");
-  for (std::size_t i = 0; i < count; ++i) {
-    detail::require_element(detail::plausible_position(measurements[i].position_mm), fn, "measurements", i,
-                            "position_mm is not finite or more than 1 km from the robot");
-    detail::require_element(detail::plausible_covariance<2>(measurements[i].covariance), fn, "measurements", i,
-                            "covariance is not symmetric positive definite with variances up to 1e12");
-  }
+  detail::require_measurements<2>(measurements, count, config_.max_measurements, fn);
 
   if (started_) {
     const double dt = time_s - time_s_;
@@ -169,45 +154,21 @@ void ObstacleTracker::update(double time_s, const GroundPose& robot, const Obsta
       const double cost = mahalanobis2(tracks_[ti], z_[mi], R_[mi]);
       if (cost < config_.gate_chi2) pairs_.push_back({cost, static_cast<int>(ti), static_cast<int>(mi)});
     }
-  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
-  measurement_used_.assign(z_.size(), 0);
-  for (Track& t : tracks_) {
-    t.out.frames += 1;
-    t.out.last_measurement = -1;
-    t.misses += 1;
-  }
-  for (const Pair& p : pairs_) {
-    Track& t = tracks_[static_cast<std::size_t>(p.track)];
-    if (measurement_used_[static_cast<std::size_t>(p.measurement)] || t.misses == 0) continue;
-    measurement_used_[static_cast<std::size_t>(p.measurement)] = 1;
-    correct(t, z_[static_cast<std::size_t>(p.measurement)], R_[static_cast<std::size_t>(p.measurement)]);
-    t.misses = 0;
-    t.out.hits += 1;
-    t.out.last_seen_s = time_s;
-    t.out.last_measurement = p.measurement;
-    if (t.out.hits >= config_.confirm_hits) t.out.confirmed = true;
-  }
-  for (std::size_t i = tracks_.size(); i-- > 0;) {
-    const Track& t = tracks_[i];
-    const bool lost =
-        t.out.confirmed ? time_s - t.out.last_seen_s > config_.max_unseen_s : t.misses > config_.tentative_misses;
-    if (lost) {
-      tracks_[i] = tracks_.back();
-      tracks_.pop_back();
-    }
-  }
+  detail::begin_frame(tracks_);
+  for (Track& t : tracks_) t.out.last_measurement = -1;
+  detail::assign_cheapest_first(tracks_, pairs_, measurement_used_, z_.size(), time_s, rules(),
+                                [&](Track& t, std::size_t m) {
+                                  correct(t, z_[m], R_[m]);
+                                  t.out.last_measurement = static_cast<int>(m);
+                                });
+  detail::drop_lost(tracks_, time_s, rules());
   for (std::size_t mi = 0; mi < z_.size(); ++mi)
     if (!measurement_used_[mi]) start_track(z_[mi], R_[mi], time_s, static_cast<int>(mi));
-  std::sort(tracks_.begin(), tracks_.end(), [](const Track& a, const Track& b) { return a.out.id < b.out.id; });
+  detail::order_and_rate(tracks_, time_s, rules());
   for (Track& t : tracks_) {
-    ObstacleTrack& o = t.out;
-    o.position_mm = t.x.head<2>();
-    o.velocity_mmps = t.x.tail<2>();
-    o.covariance = t.P;
-    const double seen_share = static_cast<double>(o.hits) / std::max(1, o.frames);
-    const double recency =
-        config_.max_unseen_s > 0 ? std::max(0.0, 1.0 - (time_s - o.last_seen_s) / config_.max_unseen_s) : 1.0;
-    o.confidence = seen_share * recency;
+    t.out.position_mm = t.x.head<2>();
+    t.out.velocity_mmps = t.x.tail<2>();
+    t.out.covariance = t.P;
   }
 }
 

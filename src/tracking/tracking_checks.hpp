@@ -73,4 +73,20 @@ inline void require_element(bool condition, const char* function, const char* ar
   if (!condition) throw_error(std::string(function) + ": " + array + "[" + std::to_string(index) + "]." + problem);
 }
 
+// The checks of a tracker's measurement array: at most `max` of them, not null when there are
+// any, each within range with a plausible covariance of its dimension N.
+template <int N, typename Measurement>
+void require_measurements(const Measurement* measurements, std::size_t count, int max, const char* function) {
+  require(count <= static_cast<std::size_t>(max), function, "measurements", [&] {
+    return "are " + std::to_string(count) + ", more than config.max_measurements " + std::to_string(max);
+  });
+  require(count == 0 || measurements != nullptr, function, "measurements", "is null with a count above 0");
+  for (std::size_t i = 0; i < count; ++i) {
+    require_element(plausible_position(measurements[i].position_mm), function, "measurements", i,
+                    "position_mm is not finite or more than 1 km from the robot");
+    require_element(plausible_covariance<N>(measurements[i].covariance), function, "measurements", i,
+                    "covariance is not symmetric positive definite with variances up to 1e12");
+  }
+}
+
 }  // namespace parvis::detail
