@@ -20,24 +20,24 @@ namespace parvis {
 
 namespace {
 
-// tbb::parallel_for with the fork and join made visible to ThreadSanitizer: Debian's oneTBB is not
-// instrumented, so without them TSan reports the caller's use of data the loop body read (or wrote)
-// as a race (runtime/cpu/tsan_annotations.hpp). The chunks acquire only the fork, never each other.
+// tbb::parallel_for with a static split, as the CPU backend's loops (the auto partitioner's
+// stealing flags live in oneTBB's uninstrumented code).
+//
+// Under ThreadSanitizer the chunks run one after the other on the calling thread. Debian's oneTBB
+// is not instrumented, and fork/join annotations around the loop were not enough here: after a
+// chunk's last release, oneTBB's header code still decrements the loop's completion counter, which
+// lives in the caller's stack frame; TSan never sees the uninstrumented wait that orders that write
+// before the caller reuses the stack, and reported it as a race once in several CI runs
+// (BoostedTrees.LearnsXor). The training's arithmetic is the same either way; the CPU backend's
+// loops, with their own arenas, stay threaded under TSan.
 template <typename Range, typename Body>
 void parallel_for_each_chunk(const Range& range, const Body& body) {
-  char fork = 0, join = 0;
-  PARVIS_TSAN_RELEASE(&fork);
-  // A static split, as the CPU backend's loops: the auto partitioner's stealing flags live in
-  // oneTBB's uninstrumented code too.
+#ifdef PARVIS_TSAN
+  body(range);
+#else
   tbb::parallel_for(
-      range,
-      [&](const Range& r) {
-        PARVIS_TSAN_ACQUIRE(&fork);
-        body(r);
-        PARVIS_TSAN_RELEASE(&join);
-      },
-      tbb::static_partitioner());
-  PARVIS_TSAN_ACQUIRE(&join);
+      range, [&](const Range& r) { body(r); }, tbb::static_partitioner());
+#endif
 }
 
 template <typename Body>
