@@ -251,6 +251,33 @@ TEST(BallTracker, ConfirmationTakesConfirmHitsFrames) {
   }
 }
 
+// A full table: a new measurement takes the weakest tentative slot, and is counted as dropped only
+// when every slot holds a confirmed track (ball_tracker.hpp, dropped_measurements).
+TEST(BallTracker, AFullTableDropsNewMeasurementsOnlyWhenEverySlotIsConfirmed) {
+  parvis::BallTrackerConfig config;
+  config.max_tracks = 2;
+  BallTracker tracker(config);
+  std::vector<BallMeasurement> two(2);
+  two[0].position_mm = {2000, -1000, 110};
+  two[1].position_mm = {2000, 1000, 110};
+  BallMeasurement third;
+  third.position_mm = {4000, 0, 110};
+  std::vector<BallMeasurement> three{two[0], two[1], third};
+  // Two tentative tracks, then a third measurement: it takes the slot of one of them.
+  tracker.update(1.0, {}, two);
+  tracker.update(1.0 + 1 / 30.0, {}, three);
+  EXPECT_EQ(tracker.track_count(), 2u);
+  EXPECT_EQ(tracker.dropped_measurements(), 0);
+  EXPECT_EQ(tracker.track(1).id, 3);
+  // Two confirmed tracks: a further new measurement takes no slot and is counted.
+  tracker.reset();
+  for (int i = 0; i < 3; ++i) tracker.update(2.0 + i / 30.0, {}, two);
+  tracker.update(2.0 + 3 / 30.0, {}, three);
+  ASSERT_EQ(tracker.track_count(), 2u);
+  EXPECT_TRUE(tracker.track(0).confirmed && tracker.track(1).confirmed);
+  EXPECT_EQ(tracker.dropped_measurements(), 1);
+}
+
 TEST(BallTracker, TwoBallsKeepTheirOwnTracks) {
   const parvis::BallPhysics physics;
   std::mt19937 rng(5);
