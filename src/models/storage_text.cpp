@@ -110,6 +110,37 @@ class YamlLines {
 
 }  // namespace
 
+std::string strip_yaml_comments(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t begin = 0; begin < text.size();) {
+    std::size_t end = text.find('\n', begin);
+    const bool has_newline = end != std::string::npos;
+    if (!has_newline) end = text.size();
+    const std::string_view line(text.data() + begin, end - begin);
+    char quote = 0;
+    std::size_t keep = line.size();
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quote) {
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+        keep = i;
+        break;
+      }
+    }
+    std::string_view kept = line.substr(0, keep);
+    if (keep < line.size())
+      while (!kept.empty() && (kept.back() == ' ' || kept.back() == '\t')) kept.remove_suffix(1);
+    out.append(kept);
+    if (has_newline) out += '\n';
+    begin = end + 1;
+  }
+  return out;
+}
+
 void check_storage_text(const std::string& text, const std::string& source, StorageSyntax syntax) {
   const std::size_t nul = text.find('\0');
   if (nul != std::string::npos)
@@ -130,7 +161,9 @@ void open_storage_text(cv::FileStorage& storage, const std::string& text, const 
   check_storage_text(text, source, syntax);
   const std::string invalid = source + ": not valid " + (syntax == StorageSyntax::yaml_only ? "YAML" : "YAML or JSON");
   try {
-    storage.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    // OpenCV 4.6 keeps an inline "# comment" as part of a plain string or boolean value.
+    const std::string uncommented = text.front() == '{' ? text : strip_yaml_comments(text);
+    storage.open(uncommented, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const std::exception& e) {
     // cv::Exception, and std::length_error that OpenCV's reader lets escape on some malformed maps.
     throw_error(invalid + " (" + e.what() + ")");

@@ -15,6 +15,10 @@ enum class StorageSyntax { yaml_only, yaml_or_json };
 void open_storage_text(cv::FileStorage& storage, const std::string& text, const std::string& source,
                        StorageSyntax syntax);
 
+// `text` without YAML comments: from a '#' at a line's start or after a space or tab, outside
+// quotes, to the line's end, with the blanks before it. Lines and their numbers stay.
+std::string strip_yaml_comments(const std::string& text);
+
 // The checks alone (for the tests): throws parvis::Error naming the line and the problem.
 void check_storage_text(const std::string& text, const std::string& source, StorageSyntax syntax);
 

@@ -146,4 +146,28 @@ TEST(StorageText, EveryReaderChecksItsText) {
       parvis::Error);
 }
 
+// People write YAML with comments after values; OpenCV 4.6 keeps such a comment inside a plain
+// string or boolean ("bgr8   # bgr8 | ..."), so parvis removes comments before OpenCV reads.
+TEST(StorageText, InlineCommentsAreNotPartOfValues) {
+  using parvis::detail::strip_yaml_comments;
+  EXPECT_EQ(strip_yaml_comments("%YAML:1.0\n# whole line\na: bgr8   # bgr8 | rgb8\nb: 'x # y'  # z\nc: team#1\n"),
+            "%YAML:1.0\n\na: bgr8\nb: 'x # y'\nc: team#1\n");
+  EXPECT_EQ(strip_yaml_comments("a: \"q # r\"\t# s\nb: 1"), "a: \"q # r\"\nb: 1");
+  const parvis::PerceptionConfig config = parvis::PerceptionConfig::parse(
+      "%YAML:1.0\n---\nprofile: false   # no timings\nregistration:\n  colour_format: rgb8   # bgr8 | rgb8 | bgrx8\n",
+      "pipeline.yaml");
+  EXPECT_FALSE(config.profile);
+  EXPECT_EQ(config.registration.colour_format, parvis::PixelFormat::rgb8);
+  // A comment changes no line number: the error still names the line the user sees.
+  EXPECT_THROW(
+      try {
+        parvis::PerceptionConfig::parse("%YAML:1.0\n---\n# c\nprofile: maybe  # c\n", "pipeline.yaml");
+      } catch (const parvis::Error& e) {
+        EXPECT_TRUE(contains(e.what(), "profile")) << e.what();
+        EXPECT_FALSE(contains(e.what(), "# c")) << e.what();
+        throw;
+      },
+      parvis::Error);
+}
+
 }  // namespace
