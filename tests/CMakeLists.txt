@@ -6,7 +6,7 @@ set(PARVIS_TEST_SOURCES
   support/backends.cpp
   runtime/test_executor.cpp runtime/test_concurrency.cpp runtime/test_memory.cpp runtime/test_opencv_interop.cpp
   models/test_camera_model.cpp models/test_lut.cpp models/test_lut_trainer.cpp models/test_storage_text.cpp
-  models/test_boosted_trees.cpp models/test_colour_camera.cpp
+  models/test_boosted_trees.cpp models/test_colour_camera.cpp models/test_pose.cpp
   kernels/test_registration_avx2.cpp kernels/test_ccl_measure.cpp
   pipelines/test_perception.cpp pipelines/test_colour_detector.cpp
   sim/test_sim_geometry.cpp sim/test_sim_noise.cpp sim/test_sim_scene.cpp sim/test_sim_sequence.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "parvis/error.hpp"
+#include "runtime/pose_check.hpp"
 
 namespace parvis {
 
@@ -30,6 +31,26 @@ Eigen::Isometry3f robot_from_camera(float x, float y, float height, float yaw, f
   pose.linear() = rotation;
   pose.translation() = Eigen::Vector3f(x, y, height);
   return pose;
+}
+
+std::vector<std::string> camera_pose_warnings(const Eigen::Isometry3f& robot_from_camera) {
+  detail::require_rigid_pose(robot_from_camera, "camera_pose_warnings", "robot_from_camera");
+  std::vector<std::string> warnings;
+  const float height = robot_from_camera.translation().z();
+  if (height < 0)
+    warnings.push_back("the camera is " + std::to_string(std::lround(-height)) + " mm under the floor");
+  else if (height < 50)
+    warnings.push_back("the camera is only " + std::to_string(height) +
+                       " mm above the floor: a height in metres where millimetres are expected?");
+  const Eigen::Vector3f optical_axis = robot_from_camera.linear().col(2),
+                        image_down = robot_from_camera.linear().col(1);
+  if (optical_axis.z() > std::sin(static_cast<float>(M_PI) / 4))
+    warnings.push_back(
+        "the camera looks " + std::to_string(std::lround(std::asin(optical_axis.z()) * 180 / M_PI)) +
+        " degrees above the horizon, at the sky: a pitch of the wrong sign? (positive pitch looks down)");
+  if (image_down.z() > 0)
+    warnings.push_back("the image is upside down (its down direction points up): a roll near 180 degrees?");
+  return warnings;
 }
 
 }  // namespace parvis
