@@ -12,7 +12,7 @@ set(PARVIS_TEST_SOURCES
   sim/test_sim_geometry.cpp sim/test_sim_noise.cpp sim/test_sim_scene.cpp sim/test_sim_sequence.cpp
   tracking/test_ball_motion.cpp tracking/test_ball_tracker.cpp tracking/test_obstacle_tracker.cpp
   eval/test_paper_experiments.cpp eval/test_real_data_eval.cpp eval/test_obstacle_real_data.cpp
-  eval/test_colour_eval.cpp eval/test_tracking_eval.cpp
+  eval/test_colour_eval.cpp eval/test_tracking_eval.cpp eval/test_detections_json.cpp
   robustness/test_robustness.cpp robustness/test_robustness_limits.cpp)
 # White-box tests of the OpenCL glue, built only with OpenCL.
 set(PARVIS_OPENCL_TEST_SOURCES runtime/test_opencl_runtime.cpp runtime/test_opencl_faults.cpp)
@@ -35,6 +35,8 @@ if(PARVIS_WITH_OPENCL)
   target_link_libraries(parvis_tests PRIVATE OpenCL::OpenCL)
   target_compile_definitions(parvis_tests PRIVATE PARVIS_WITH_OPENCL)
 endif()
+# The published files the tests check the code against (docs/detections.schema.json).
+target_compile_definitions(parvis_tests PRIVATE PARVIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(PARVIS_DATA_DIR)
   target_compile_definitions(parvis_tests PRIVATE PARVIS_DATA_DIR="${PARVIS_DATA_DIR}")
   message(STATUS "parvis: real-data tests read ${PARVIS_DATA_DIR}")
@@ -73,6 +75,9 @@ if(PARVIS_BUILD_EXAMPLES)
   endif()
   add_test(NAME DemoColourOnly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/demo_colour.sh $<TARGET_FILE:parvis_demo>
                                        $<TARGET_FILE:parvis_colour_eval> ${colour_data})
+  # The demo's command line: --help, named mistakes, printed defaults, pose checks, real frames.
+  add_test(NAME DemoCli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/demo_cli.sh $<TARGET_FILE:parvis_demo>
+                                ${PARVIS_DATA_DIR})
   # The tracking evaluation tool on one built-in sequence and one sequence file.
   add_test(NAME TrackingEvalCli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/tracking_eval_cli.sh
                                         $<TARGET_FILE:parvis_tracking_eval>)
