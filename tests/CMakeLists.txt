@@ -62,6 +62,9 @@ if(PARVIS_DATA_DIR)
            COMMAND parvis_registration_oracle_selftest ${PARVIS_DATA_DIR}/kinect2_params/kinect_v2_device_a.txt)
 endif()
 
+# Every code block of the README and docs/ compiled, the runnable ones run, the YAML ones loaded.
+add_subdirectory(docs)
+
 # The demo on hostile input (a PNG bomb) and under memory caps: an error, never an abort.
 if(PARVIS_BUILD_EXAMPLES)
   add_test(NAME DemoErrors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/demo_errors.sh $<TARGET_FILE:parvis_demo>
