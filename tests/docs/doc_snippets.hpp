@@ -1,8 +1,7 @@
 #pragma once
 // The table the generated snippet files (extract_snippets.cpp) register into at static
-// initialisation, and that parvis_doc_snippets' main walks.
-
-#include <vector>
+// initialisation, and that parvis_doc_snippets' main walks. It includes nothing, so that a
+// snippet gets no header it does not include itself.
 
 namespace parvis_doc {
 
@@ -20,12 +19,12 @@ struct YamlSnippet {
   const char* text;
 };
 
-std::vector<CppSnippet>& cpp_snippets();
-std::vector<YamlSnippet>& yaml_snippets();
+void add(const CppSnippet& snippet);
+void add(const YamlSnippet& snippet);
 
 struct Registration {
-  explicit Registration(const CppSnippet& snippet) { cpp_snippets().push_back(snippet); }
-  explicit Registration(const YamlSnippet& snippet) { yaml_snippets().push_back(snippet); }
+  explicit Registration(const CppSnippet& snippet) { add(snippet); }
+  explicit Registration(const YamlSnippet& snippet) { add(snippet); }
 };
 
 }  // namespace parvis_doc

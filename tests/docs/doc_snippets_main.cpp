@@ -8,6 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include "parvis/sim/sequence.hpp"
 
 namespace parvis_doc {
+namespace {
 
 std::vector<CppSnippet>& cpp_snippets() {
   static std::vector<CppSnippet> table;
@@ -28,8 +30,6 @@ std::vector<YamlSnippet>& yaml_snippets() {
   static std::vector<YamlSnippet> table;
   return table;
 }
-
-namespace {
 
 // The loaders read files, as a reader's program would; the name keeps the extension the formats
 // document (.yaml / .yml make no difference to cv::FileStorage).
@@ -55,6 +55,10 @@ void load_yaml(const YamlSnippet& snippet, const std::filesystem::path& folder) 
 }
 
 }  // namespace
+
+void add(const CppSnippet& snippet) { cpp_snippets().push_back(snippet); }
+void add(const YamlSnippet& snippet) { yaml_snippets().push_back(snippet); }
+
 }  // namespace parvis_doc
 
 int main() {
