@@ -33,12 +33,13 @@ build="$root/build"
 mkdir -p "$build"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "${data_option[@]}" > "$build/configure.log" 2>&1 ||
   { cat "$build/configure.log"; exit 1; }
-cmake --build "$build" -j "$jobs"
-
 if [ "$mode" = demo ]; then
+  # The library and the demo only: the tests and benchmarks are the test command's.
+  cmake --build "$build" -j "$jobs" --target parvis_demo
   "$build/examples/parvis_demo" --backend "${PARVIS_BACKEND:-auto}" --out "${PARVIS_OUT:-.}"
   exit 0
 fi
+cmake --build "$build" -j "$jobs"
 
 # OpenCL tests run on PoCL and must not be skipped: no device is a failure, said plainly.
 if ! "$build/tests/parvis_tests" --gtest_filter='ExecutorSelection.OpenClDevicesByIndexTypeAndName' > /dev/null 2>&1; then
@@ -53,6 +54,18 @@ cmake -S "$root/tests/downstream" -B "$build/downstream-installed" -DCMAKE_PREFI
 cmake --build "$build/downstream-installed" -j "$jobs" > /dev/null
 "$build/downstream-installed/downstream"
 "$build/downstream-installed/downstream_sim"
+echo "quickstart: downstream build with pkg-config, and the installed tools and licence"
+pc=(env PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config)
+# shellcheck disable=SC2046 # pkg-config's output is a list of flags
+c++ -o "$build/downstream-pkgconfig" "$root/tests/downstream/main.cpp" $("${pc[@]}" --cflags --libs parvis)
+"$build/downstream-pkgconfig"
+# shellcheck disable=SC2046
+c++ -o "$build/downstream-pkgconfig-sim" "$root/tests/downstream/main_sim.cpp" $("${pc[@]}" --cflags --libs parvis-sim)
+"$build/downstream-pkgconfig-sim"
+[ -f "$prefix/share/doc/parvis/LICENSE" ] || { echo "quickstart: LICENSE is not installed" >&2; exit 1; }
+for tool in parvis_demo parvis_lut; do
+  "$prefix/bin/$tool" --help > /dev/null || { echo "quickstart: $tool is not installed or fails --help" >&2; exit 1; }
+done
 echo "quickstart: downstream project with parvis as a subdirectory"
 # A Debug build: this proves the CMake integration, and compiles in 20 s less than Release.
 cmake -S "$root/tests/downstream" -B "$build/downstream-subdir" -DCMAKE_BUILD_TYPE=Debug -DPARVIS_SOURCE_DIR="$root" > /dev/null

@@ -11,3 +11,8 @@ target_link_libraries(parvis_colour_eval PRIVATE parvis::parvis parvis_eval parv
 add_executable(parvis_tracking_eval tracking_eval.cpp)
 target_link_libraries(parvis_tracking_eval PRIVATE parvis::parvis parvis::sim parvis_eval nlohmann_json::nlohmann_json
                                                    parvis_warnings)
+
+# The tools a robot team runs on its own data are installed with the library.
+if(PARVIS_INSTALL)
+  install(TARGETS parvis_demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
