@@ -4,15 +4,17 @@
 //
 //   parvis_colour_eval --data ROOT --train LIST --test LIST [--detections FILE] [--write-config DIR]
 //   parvis_colour_eval --data ROOT --protocol venue|pooled|lovo|all      (ROOT/index.csv gives venues)
-//   common: [--backend cpu|opencl|auto] [--limit N (images per venue, for a quick look)]
+//   common: [--backend cpu|opencl|auto] [--limit N (images per venue, for a quick look)]; --help lists all
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 
+#include "cli/command_line.hpp"
 #include "eval/colour_eval.hpp"
 #include "parvis/executor.hpp"
 
@@ -26,44 +28,31 @@ struct Args {
   int limit = 0;
 };
 
-[[noreturn]] void usage(const char* argv0) {
-  std::fprintf(stderr,
-               "usage: %s --data ROOT (--train LIST --test LIST [--detections FILE] [--write-config DIR] |\n"
-               "          --protocol venue|pooled|lovo|all) [--backend cpu|opencl|auto] [--limit N]\n",
-               argv0);
-  std::exit(2);
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(argv[0]);
-      return argv[++i];
-    };
-    if (k == "--data")
-      a.data = value();
-    else if (k == "--train")
-      a.train = value();
-    else if (k == "--test")
-      a.test = value();
-    else if (k == "--detections")
-      a.detections = value();
-    else if (k == "--write-config")
-      a.write_config = value();
-    else if (k == "--protocol")
-      a.protocol = value();
-    else if (k == "--backend")
-      a.backend = value();
-    else if (k == "--limit")
-      a.limit = std::atoi(value().c_str());
-    else
-      usage(argv[0]);
-  }
+// Fills `a`; returns the exit code when the tool should stop now (--help, a mistake).
+std::optional<int> parse(int argc, char** argv, Args& a) {
+  parvis_cli::CommandLine cli(
+      "parvis_colour_eval",
+      "--data ROOT (--train LIST --test LIST [--detections FILE] [--write-config DIR] | --protocol P) [options]",
+      "Trains and evaluates the colour-camera pipeline on labelled MSL images (YOLO boxes): recall, precision\n"
+      "and F1 of balls and obstacles, per image list or by a protocol over the venues.");
+  std::string limit;
+  cli.value("--data", "ROOT", a.data, "the folder holding images/ and index.csv (msl_train)");
+  cli.value("--train", "LIST", a.train, "training images, one path per line relative to ROOT");
+  cli.value("--test", "LIST", a.test, "test images, the same form");
+  cli.value("--detections", "FILE", a.detections, "write every test image's detections as JSON lines");
+  cli.value("--write-config", "DIR", a.write_config, "write the trained colour.lut and colour.yaml there");
+  cli.value("--protocol", "P", a.protocol, "venue | pooled | lovo | all, instead of --train/--test");
+  cli.value("--backend", "SPEC", a.backend, "cpu | cpu:N | opencl | auto (default cpu)");
+  cli.value("--limit", "N", limit, "at most N images per list (0 = all, the default)");
+  if (auto code = cli.parse(argc, argv)) return code;
+  if (!limit.empty())
+    if (auto code = cli.integer("--limit", limit, 0, 1000000, a.limit)) return code;
   const bool lists = !a.train.empty() && !a.test.empty();
-  if (a.data.empty() || lists == !a.protocol.empty()) usage(argv[0]);
-  return a;
+  if (a.data.empty() || lists == !a.protocol.empty()) {
+    std::fprintf(stderr, "parvis_colour_eval: give --data and either --train and --test or --protocol; see --help\n");
+    return 2;
+  }
+  return std::nullopt;
 }
 
 void print_row(const std::string& name, const parvis::MatchCounts& b, const parvis::MatchCounts& o) {
@@ -327,7 +316,14 @@ int run_lists(const parvis::Executor& ex, const Args& a, const EvalOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const Args a = parse(argc, argv);
+  Args a;
+  if (const auto code = parse(argc, argv, a)) return *code;
+  const std::set<std::string> known{"venue", "pooled", "lovo", "all"};
+  if (!a.protocol.empty() && !known.count(a.protocol)) {
+    std::fprintf(stderr, "parvis_colour_eval: --protocol takes venue, pooled, lovo or all, got '%s'\n",
+                 a.protocol.c_str());
+    return 2;
+  }
   const parvis::Executor ex(a.backend);
   std::printf("backend: %s\n", ex.description().c_str());
   const EvalOptions options;
@@ -336,8 +332,6 @@ int main(int argc, char** argv) try {
   const Dataset d = load_dataset(a.data, a.limit);
   const Counts counts(d, options);
   std::printf("%zu images, %zu venues\n", d.images.size(), d.venues.size());
-  const std::set<std::string> known{"venue", "pooled", "lovo", "all"};
-  if (!known.count(a.protocol)) usage(argv[0]);
   if (a.protocol == "venue" || a.protocol == "all") protocol_venue(ex, d, counts, options);
   if (a.protocol == "pooled" || a.protocol == "all") protocol_pooled(ex, d, counts, options);
   if (a.protocol == "lovo" || a.protocol == "all") protocol_lovo(ex, d, counts, options);

@@ -10,25 +10,23 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/command_line.hpp"
 #include "eval/paper_experiments.hpp"
 #include "parvis/error.hpp"
 
 int main(int argc, char** argv) {
   std::string backend = "auto", out = ".";
   parvis_examples::ExperimentOptions options;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string key = argv[i];
-    if (key == "--backend")
-      backend = argv[i + 1];
-    else if (key == "--out")
-      out = argv[i + 1];
-    else if (key == "--frames")
-      options.frames = std::atoi(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "usage: %s [--backend cpu|opencl|auto] [--frames 20] [--out DIR]\n", argv[0]);
-      return 2;
-    }
-  }
+  std::string frames;
+  parvis_cli::CommandLine cli("parvis_paper_experiments", "[options]",
+                              "Re-runs the NuBot paper's accuracy experiments in simulation, prints tables in the\n"
+                              "paper's form and writes accuracy.json.");
+  cli.value("--backend", "SPEC", backend, "cpu | cpu:N | opencl | auto (default auto)");
+  cli.value("--out", "DIR", out, "folder for accuracy.json (default .)");
+  cli.value("--frames", "N", frames, "noisy frames per position (default 20)");
+  if (const auto code = cli.parse(argc, argv)) return *code;
+  if (!frames.empty())
+    if (const auto code = cli.integer("--frames", frames, 1, 100000, options.frames)) return *code;
   try {
     const parvis::Executor ex(backend);
     std::printf("backend: %s, %d noisy frames per position\n", ex.description().c_str(), options.frames);

@@ -10,6 +10,7 @@
 #include <exception>
 #include <string>
 
+#include "cli/command_line.hpp"
 #include "eval/real_data_eval.hpp"
 
 namespace {
@@ -86,23 +87,16 @@ void print_obstacles(const parvis_examples::SunFrameResult& r) {
 int main(int argc, char** argv) {
   std::string data, backend = "auto";
   bool do_sweep = false, details = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--data" && i + 1 < argc) {
-      data = argv[++i];
-    } else if (a == "--backend" && i + 1 < argc) {
-      backend = argv[++i];
-    } else if (a == "--sweep") {
-      do_sweep = true;
-    } else if (a == "--regions") {
-      details = true;
-    } else {
-      std::fprintf(stderr, "usage: %s --data DIR [--backend cpu|opencl|auto] [--regions] [--sweep]\n", argv[0]);
-      return 2;
-    }
-  }
+  parvis_cli::CommandLine cli("parvis_real_data_eval", "--data DIR [options]",
+                              "The RGB-D pipelines on the real frames in the shared data: MSL balls (leave one image\n"
+                              "out) and SUN RGB-D Kinect v2 obstacles against their 3-D boxes.");
+  cli.value("--data", "DIR", data, "the folder holding msl/ and sunrgbd_kv2/");
+  cli.value("--backend", "SPEC", backend, "cpu | cpu:N | opencl | auto (default auto)");
+  cli.flag("--regions", details, "print every ball region");
+  cli.flag("--sweep", do_sweep, "sweep the LUT options");
+  if (const auto code = cli.parse(argc, argv)) return *code;
   if (data.empty()) {
-    std::fprintf(stderr, "%s: --data DIR is required (the folder holding msl/ and sunrgbd_kv2/)\n", argv[0]);
+    std::fprintf(stderr, "parvis_real_data_eval: --data DIR is required (the folder holding msl/ and sunrgbd_kv2/)\n");
     return 2;
   }
   try {
@@ -119,7 +113,7 @@ int main(int argc, char** argv) {
     for (const char* id : {"000001", "000002"})
       print_obstacles(parvis_examples::evaluate_sun_frame(ex, data + "/sunrgbd_kv2", id));
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", argv[0], e.what());
+    std::fprintf(stderr, "parvis_real_data_eval: %s\n", e.what());
     return 1;
   }
   return 0;

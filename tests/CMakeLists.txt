@@ -81,6 +81,11 @@ if(PARVIS_BUILD_EXAMPLES)
   # The demo's command line: --help, named mistakes, printed defaults, pose checks, real frames.
   add_test(NAME DemoCli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/demo_cli.sh $<TARGET_FILE:parvis_demo>
                                 ${PARVIS_DATA_DIR})
+  # Every tool's --help and unknown-option conventions.
+  add_test(NAME ToolConventions
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/tool_conventions.sh $<TARGET_FILE:parvis_demo>
+                   $<TARGET_FILE:parvis_colour_eval> $<TARGET_FILE:parvis_real_data_eval>
+                   $<TARGET_FILE:parvis_paper_experiments> $<TARGET_FILE:parvis_tracking_eval>)
   # The tracking evaluation tool on one built-in sequence and one sequence file.
   add_test(NAME TrackingEvalCli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/tracking_eval_cli.sh
                                         $<TARGET_FILE:parvis_tracking_eval>)

@@ -8,7 +8,9 @@
 //    someone's own data never rests on a value they did not see.
 // Written here rather than taken from cv::CommandLineParser, which accepts unknown keys silently,
 // and to avoid a new package (CLI11, cxxopts) for what is a hundred lines.
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,6 +94,18 @@ class CommandLine {
   void note_default(const std::string& what) const { std::printf("%s: assuming %s\n", program_.c_str(), what.c_str()); }
 
   const std::string& program() const { return program_; }
+
+  // An integer option's value in [lo, hi]; otherwise names the option on stderr and gives exit code 2.
+  std::optional<int> integer(const std::string& name, const std::string& text, int lo, int hi, int& target) const {
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+      return mistake("option '" + name + "' takes an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                     ", got '" + text + "'");
+    target = static_cast<int>(v);
+    return std::nullopt;
+  }
 
  private:
   struct Option {
