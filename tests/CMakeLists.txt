@@ -1,7 +1,7 @@
 # Unit tests: one GTest binary, every suite parameterised over the backends this build has, so
 # that the test list reads <Suite>.<test>/cpu and <Suite>.<test>/opencl. Folders follow the
 # library's floors (src/runtime, models, kernels, pipelines, tracking, sim); robustness holds the classes of
-# bad input that cut across them, eval the real-data and paper experiments.
+# bad input that cut across them, eval the real-data and paper experiments, tools the readers of parvis_lut.
 set(PARVIS_TEST_SOURCES
   support/backends.cpp
   runtime/test_executor.cpp runtime/test_concurrency.cpp runtime/test_memory.cpp runtime/test_opencv_interop.cpp
@@ -13,7 +13,8 @@ set(PARVIS_TEST_SOURCES
   tracking/test_ball_motion.cpp tracking/test_ball_tracker.cpp tracking/test_obstacle_tracker.cpp
   eval/test_paper_experiments.cpp eval/test_real_data_eval.cpp eval/test_obstacle_real_data.cpp
   eval/test_colour_eval.cpp eval/test_tracking_eval.cpp
-  robustness/test_robustness.cpp robustness/test_robustness_limits.cpp)
+  robustness/test_robustness.cpp robustness/test_robustness_limits.cpp
+  tools/test_lut_boxes.cpp)
 # White-box tests of the OpenCL glue, built only with OpenCL.
 set(PARVIS_OPENCL_TEST_SOURCES runtime/test_opencl_runtime.cpp runtime/test_opencl_faults.cpp)
 
