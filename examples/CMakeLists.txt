@@ -11,3 +11,10 @@ target_link_libraries(parvis_colour_eval PRIVATE parvis::parvis parvis_eval parv
 add_executable(parvis_tracking_eval tracking_eval.cpp)
 target_link_libraries(parvis_tracking_eval PRIVATE parvis::parvis parvis::sim parvis_eval nlohmann_json::nlohmann_json
                                                    parvis_warnings)
+# The table tool teams run on their own data, so it is installed with the library.
+add_executable(parvis_lut parvis_lut.cpp)
+target_link_libraries(parvis_lut PRIVATE parvis::parvis parvis_eval parvis_warnings)
+if(PARVIS_INSTALL)
+  include(GNUInstallDirs)
+  install(TARGETS parvis_lut RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
