@@ -77,4 +77,7 @@ if(PARVIS_BUILD_EXAMPLES)
   # The tracking evaluation tool on one built-in sequence and one sequence file.
   add_test(NAME TrackingEvalCli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval/tracking_eval_cli.sh
                                         $<TARGET_FILE:parvis_tracking_eval>)
+  # The table tool: every source kind, info and render on fixtures; Bit-Bots and MSL with the data.
+  add_test(NAME LutTool COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_parvis_lut.sh $<TARGET_FILE:parvis_lut>
+                                ${CMAKE_CURRENT_SOURCE_DIR}/data/lut_tool ${PARVIS_DATA_DIR})
 endif()
