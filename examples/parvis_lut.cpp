@@ -3,6 +3,7 @@
 //   parvis_lut build --out table.lut [--order bgr|rgb] [--bits 6,6,6] SOURCES...
 //   parvis_lut info table.lut
 //   parvis_lut render table.lut --image frame.jpg --out picture.png [--class NAME]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -226,6 +227,12 @@ int render(int argc, char** argv) {
   if (table.empty()) return mistake(cli, "the table file is required");
   if (image_path.empty() || out.empty()) return mistake(cli, "--image and --out are required");
   const parvis::Lut lut = parvis::Lut::load(table);
+  const auto& names = lut.class_names();
+  if (!only.empty() && std::find(names.begin(), names.end(), only) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    fail("--class: the table has no class '" + only + "' (it has: " + (list.empty() ? "none" : list) + ")");
+  }
   const int chosen = only.empty() ? -1 : lut.class_index(only);
   const cv::Mat bgr = parvis_lut::read_colour(image_path, parvis::ChannelOrder::bgr, "--image");
   cv::Mat indexed = bgr;

@@ -56,6 +56,8 @@ has "$out/render_hsv.out" "no class: 32 px" "the blue quarter as no class"
 expect 0 render_one "$tool" render "$out/hsv.lut" --image "$fixtures/two_colours.png" --out "$out/one.png" --class field
 has "$out/render_one.out" "field: 32 px" "render --class"
 grep -q "ball:" "$out/render_one.out" && fail "render --class field still counts ball"
+expect 1 render_bad_class "$tool" render "$out/hsv.lut" --image "$fixtures/two_colours.png" --out "$out/x.png" --class goal
+has "$out/render_bad_class.err" "--class: the table has no class .goal. \(it has: ball, field, red\)" "render --class of no class"
 
 # Errors: file and line of a malformed box, a 9th class, a missing file; exit 1, "error: " first.
 expect 1 bad_yaml "$tool" build --hsv "$fixtures/bad_box.yaml" --out "$out/bad.lut"
