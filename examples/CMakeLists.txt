@@ -11,8 +11,11 @@ target_link_libraries(parvis_colour_eval PRIVATE parvis::parvis parvis_eval parv
 add_executable(parvis_tracking_eval tracking_eval.cpp)
 target_link_libraries(parvis_tracking_eval PRIVATE parvis::parvis parvis::sim parvis_eval nlohmann_json::nlohmann_json
                                                    parvis_warnings)
+add_executable(parvis_lut parvis_lut.cpp)
+target_link_libraries(parvis_lut PRIVATE parvis::parvis parvis_eval parvis_warnings)
 
 # The tools a robot team runs on its own data are installed with the library.
 if(PARVIS_INSTALL)
-  install(TARGETS parvis_demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  include(GNUInstallDirs)
+  install(TARGETS parvis_demo parvis_lut RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
