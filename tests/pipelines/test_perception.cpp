@@ -1,10 +1,13 @@
 // Both pipelines end to end on simulated frames with known answers, on every backend; the
-// configuration file's validation; per-stage timings.
+// configuration file's validation; per-stage timings; the debug panel's layout.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "eval/scene_lut.hpp"
 #include "backends.hpp"
 #include "errors.hpp"
+#include "parvis/debug_view.hpp"
 #include "parvis/error.hpp"
 #include "parvis/opencv.hpp"
 #include "parvis/perception.hpp"
@@ -137,6 +140,104 @@ TEST_P(PerceptionTest, WrongFramesAreErrors) {
   wrong_class.ball_classes = {"basketball"};
   EXPECT_THROW(parvis::Perception(ex(), r.model, parvis_examples::scene_lut(), r.frame.robot_from_depth, wrong_class),
                parvis::Error);
+}
+
+// The panel's layout as debug_view.hpp promises it.
+constexpr int tile_w = 512, tile_h = 488, title_h = 24, picture_h = 424, footer_h = 40;
+const cv::Vec3b strip_colour(48, 48, 48), title_ink(255, 255, 255), ball_ink(0, 0, 255), robot_marker(255, 0, 255);
+
+int count(const cv::Mat& picture, const cv::Rect& area, const cv::Vec3b& colour) {
+  const cv::Rect r = area & cv::Rect(0, 0, picture.cols, picture.rows);
+  int n = 0;
+  for (int y = r.y; y < r.y + r.height; ++y)
+    for (int x = r.x; x < r.x + r.width; ++x) n += picture.at<cv::Vec3b>(y, x) == colour;
+  return n;
+}
+
+cv::Rect tile_rect(int index) { return {(index % 4) * tile_w, (index / 4) * tile_h, tile_w, tile_h}; }
+
+// The promises of the panel's layout that hold for any frame.
+void expect_debug_layout(const cv::Mat& panel) {
+  ASSERT_EQ(panel.type(), CV_8UC3);
+  ASSERT_EQ(panel.cols, 4 * tile_w);
+  ASSERT_EQ(panel.rows, 2 * tile_h);
+  for (int t = 0; t < 8; ++t) {
+    const cv::Rect strip(tile_rect(t).x, tile_rect(t).y, tile_w, title_h);
+    const int background = count(panel, strip, strip_colour), ink = count(panel, strip, title_ink);
+    EXPECT_EQ(background + ink, strip.area()) << "tile " << t << ": the title strip holds picture pixels";
+    EXPECT_GT(ink, 50) << "tile " << t << " has no title";
+  }
+}
+
+// Where a depth pixel lands on the registered-colour tile.
+cv::Point2d on_colour_tile(const Eigen::Vector2d& pixel, int width, int height) {
+  const double s = std::min(static_cast<double>(tile_w) / width, static_cast<double>(picture_h) / height);
+  const int w = static_cast<int>(std::lround(width * s)), h = static_cast<int>(std::lround(height * s));
+  return {(tile_w - w) / 2 + (pixel.x() + 0.5) * s, title_h + (picture_h - h) / 2 + (pixel.y() + 0.5) * s};
+}
+
+// Each ball's marker is a red ring centred on its pixel: the red pixels around the expected centre
+// are many and centred on it.
+void expect_balls_drawn(const cv::Mat& panel, const Detections& d, int width, int height) {
+  const double s = std::min(static_cast<double>(tile_w) / width, static_cast<double>(picture_h) / height);
+  for (const auto& b : d.balls) {
+    const cv::Point2d c = on_colour_tile(b.pixel, width, height);
+    const int r = static_cast<int>(std::sqrt(static_cast<double>(b.pixels) / CV_PI) * s) + 16;
+    double n = 0, sx = 0, sy = 0;
+    for (int y = static_cast<int>(c.y) - r; y <= static_cast<int>(c.y) + r; ++y)
+      for (int x = static_cast<int>(c.x) - r; x <= static_cast<int>(c.x) + r; ++x)
+        if (x >= 0 && y >= title_h && x < tile_w && y < title_h + picture_h && panel.at<cv::Vec3b>(y, x) == ball_ink)
+          n += 1, sx += x, sy += y;
+    ASSERT_GT(n, 20) << "no ball marker near (" << c.x << ", " << c.y << ")";
+    EXPECT_NEAR(sx / n, c.x, 3.0);
+    EXPECT_NEAR(sy / n, c.y, 3.0);
+  }
+}
+
+TEST_P(PerceptionTest, DebugPanelMarksBallsRobotAndLegendsBesideThePictures) {
+  const Rendered& r = default_frame();
+  parvis::Perception perception(ex(), r.model, parvis_examples::scene_lut(), r.frame.robot_from_depth);
+  perception.set_field_pose(r.frame.field_from_robot);
+  const Detections d = perception.process(parvis::host_view(r.frame.depth), parvis::host_view(r.frame.colour));
+  ASSERT_EQ(d.balls.size(), 2u);
+  const cv::Mat panel = parvis::debug_panel(perception, d);
+  expect_debug_layout(panel);
+  expect_balls_drawn(panel, d, r.model.depth_width(), r.model.depth_height());
+  // Without detections the colour tile has no marker colour at all: the markers above are the balls'.
+  const cv::Mat bare = parvis::debug_panel(perception, Detections{});
+  EXPECT_EQ(count(bare, cv::Rect(0, title_h, tile_w, picture_h), ball_ink), 0);
+  // The LUT tile's legend strip shows the scene table's classes (ball, field, line: bits 0, 1, 2).
+  const cv::Rect lut_footer(tile_w, title_h + picture_h, tile_w, footer_h);
+  for (const cv::Vec3b& c : {cv::Vec3b(0, 140, 255), cv::Vec3b(0, 170, 0), cv::Vec3b(255, 255, 255)})
+    EXPECT_GT(count(panel, lut_footer, c), 50) << c;
+  // The height-band tile's legend strip shows the three band colours; every map tile the robot.
+  const cv::Rect band_footer(0, tile_h + title_h + picture_h, tile_w, footer_h);
+  for (const cv::Vec3b& c : {cv::Vec3b(0, 200, 0), cv::Vec3b(255, 80, 0), cv::Vec3b(0, 230, 255)})
+    EXPECT_GT(count(panel, band_footer, c), 50) << c;
+  for (int t = 4; t < 7; ++t) {
+    const cv::Rect picture(tile_rect(t).x, tile_rect(t).y + title_h, tile_w, picture_h);
+    EXPECT_GT(count(panel, picture, robot_marker), 30) << "tile " << t;
+    EXPECT_EQ(count(panel, cv::Rect(picture.x, picture.y - title_h, tile_w, title_h), robot_marker), 0);
+  }
+}
+
+TEST_P(PerceptionTest, DebugPanelOfAnOddDepthSizeKeepsItsLayout) {
+  parvis::sim::Rig rig = parvis::sim::Rig::generic();
+  rig.depth.width = 333;
+  rig.depth.height = 251;
+  rig.depth.cx = 166.0f;
+  rig.depth.cy = 125.0f;
+  rig.depth.fx = rig.depth.fy = 240.0f;
+  const parvis::sim::Renderer renderer(rig);
+  const Rendered r{renderer.render(parvis::sim::default_scene(), 0), parvis::sim::camera_model(renderer.rig())};
+  ASSERT_EQ(r.model.depth_width(), 333);
+  parvis::Perception perception(ex(), r.model, parvis_examples::scene_lut(), r.frame.robot_from_depth);
+  const Detections d = perception.process(parvis::host_view(r.frame.depth), parvis::host_view(r.frame.colour));
+  EXPECT_FALSE(d.balls.empty());
+  cv::Mat panel;
+  ASSERT_NO_THROW(panel = parvis::debug_panel(perception, d));
+  expect_debug_layout(panel);
+  expect_balls_drawn(panel, d, 333, 251);
 }
 
 PARVIS_INSTANTIATE_BACKENDS(PerceptionTest);
