@@ -84,13 +84,59 @@ TEST_P(ColourDetectorTest, FindsTheDrawnBallRobotAndBoundary) {
   }
 }
 
-TEST_P(ColourDetectorTest, DebugPictureHasBothTiles) {
-  const Scene s = drawn_scene(320, 240, 5);
+int count_colour(const cv::Mat& picture, const cv::Rect& area, const cv::Vec3b& colour) {
+  const cv::Rect r = area & cv::Rect(0, 0, picture.cols, picture.rows);
+  int n = 0;
+  for (int y = r.y; y < r.y + r.height; ++y)
+    for (int x = r.x; x < r.x + r.width; ++x) n += picture.at<cv::Vec3b>(y, x) == colour;
+  return n;
+}
+
+// colour_debug_view.hpp's layout: 2w x (h + 84k), a 24k-row title strip above the tiles and a
+// 60k-row legend strip below, k = max(1, w / 640); accepted balls in green (BGR 0, 255, 0).
+TEST_P(ColourDetectorTest, DebugPictureHasBothTilesTitlesAndLegendsBesideThem) {
+  const cv::Vec3b strip(48, 48, 48), title_ink(255, 255, 255), accepted(0, 255, 0);
+  for (auto [w, h] : {std::pair{320, 240}, std::pair{640, 480}, std::pair{608, 800}, std::pair{1280, 720}}) {
+    const Scene s = drawn_scene(w, h, 5);
+    ColourDetector detector(ex(), w, h, parvis_examples::default_colour_lut());
+    const auto& d = detector.detect(parvis::host_view(s.bgr));
+    ASSERT_EQ(d.accepted_balls, 1) << w << "x" << h;
+    cv::Mat picture;
+    ASSERT_NO_THROW(picture = parvis::colour_debug_picture(s.bgr, detector, d));
+    const int k = std::max(1, w / 640), title_h = 24 * k, legend_h = 60 * k;
+    ASSERT_EQ(picture.cols, 2 * w) << w << "x" << h;
+    ASSERT_EQ(picture.rows, h + title_h + legend_h) << w << "x" << h;
+    // The title strip holds its background and its ink only, and the frame starts below it.
+    const cv::Rect title(0, 0, 2 * w, title_h);
+    const int ink = count_colour(picture, title, title_ink);
+    EXPECT_EQ(count_colour(picture, title, strip) + ink, title.area()) << w << "x" << h;
+    EXPECT_GT(ink, 100);
+    EXPECT_EQ(picture.at<cv::Vec3b>(title_h + h - 1, w - 1), s.bgr.at<cv::Vec3b>(h - 1, w - 1));
+    // The accepted ball's box is drawn around the drawn ball, on the left tile.
+    const int r = s.ball_radius + 6 * k;
+    const cv::Rect around(s.ball.x - r, title_h + s.ball.y - r, 2 * r, 2 * r);
+    EXPECT_GT(count_colour(picture, around, accepted), 4 * s.ball_radius) << w << "x" << h;
+    parvis::ColourDetections rejected = d;
+    for (auto& b : rejected.balls) b.accepted = false;
+    rejected.accepted_balls = 0;
+    EXPECT_EQ(count_colour(parvis::colour_debug_picture(s.bgr, detector, rejected), around, accepted), 0);
+    // A ground point adds its distance to the accepted ball's label: more green text on the tile.
+    parvis::ColourDetections with_ground = d, without_ground = d;
+    for (auto& c : with_ground.balls) c.ground = {2000.0f, -500.0f};
+    for (auto& c : without_ground.balls) c.ground = Eigen::Vector2f::Constant(std::nanf(""));
+    const cv::Rect left_tile(0, title_h, w, h);
+    EXPECT_GT(count_colour(parvis::colour_debug_picture(s.bgr, detector, with_ground), left_tile, accepted),
+              count_colour(parvis::colour_debug_picture(s.bgr, detector, without_ground), left_tile, accepted) + 20);
+    // Legends: the detection colours below the frame, the class colours below the segmentation.
+    const cv::Rect left_legend(0, title_h + h, w, legend_h), right_legend(w, title_h + h, w, legend_h);
+    for (const cv::Vec3b& c : {cv::Vec3b(255, 255, 0), cv::Vec3b(0, 255, 255), accepted, cv::Vec3b(0, 0, 255)})
+      EXPECT_GT(count_colour(picture, left_legend, c), 50) << w << "x" << h << " " << c;
+    for (const cv::Vec3b& c : {cv::Vec3b(0, 140, 255), cv::Vec3b(40, 160, 40), cv::Vec3b(200, 60, 20)})
+      EXPECT_GT(count_colour(picture, right_legend, c), 50) << w << "x" << h << " " << c;
+  }
   ColourDetector detector(ex(), 320, 240, parvis_examples::default_colour_lut());
+  const Scene s = drawn_scene(320, 240, 5);
   const auto& d = detector.detect(parvis::host_view(s.bgr));
-  const cv::Mat picture = parvis::colour_debug_picture(s.bgr, detector, d);
-  EXPECT_EQ(picture.cols, 640);
-  EXPECT_EQ(picture.rows, 240);
   EXPECT_ERROR_WITH(parvis::colour_debug_picture(cv::Mat(10, 10, CV_8UC3), detector, d), "colour_debug_picture: frame");
 }
 
