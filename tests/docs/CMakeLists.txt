@@ -20,7 +20,8 @@ endforeach()
 
 add_executable(parvis_doc_snippets doc_snippets_main.cpp ${parvis_doc_sources})
 target_include_directories(parvis_doc_snippets PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(parvis_doc_snippets PRIVATE parvis::parvis parvis::sim parvis_warnings)
+# parvis_eval: the tools' own readers (examples/lut_tool) load the yaml blocks of their pages.
+target_link_libraries(parvis_doc_snippets PRIVATE parvis::parvis parvis::sim parvis_eval parvis_warnings)
 add_test(NAME DocSnippets COMMAND parvis_doc_snippets)
 set_tests_properties(DocSnippets PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 120)
 

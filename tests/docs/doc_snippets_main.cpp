@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "doc_snippets.hpp"
+#include "lut_tool/boxes.hpp"
 #include "parvis/colour_detector.hpp"
 #include "parvis/perception.hpp"
 #include "parvis/sim/scene.hpp"
@@ -49,6 +50,9 @@ void load_yaml(const YamlSnippet& snippet, const std::filesystem::path& folder) 
     parvis::sim::Scene::load(path.string());
   } else if (loader == "sequence") {
     parvis::sim::Sequence::load(path.string());
+  } else if (loader == "lut-hsv-boxes") {
+    if (parvis_lut::read_boxes(path.string(), parvis_lut::BoxSpace::hsv).empty())
+      throw std::runtime_error(path.string() + ": no classes");
   } else {
     throw std::runtime_error("no loader named '" + loader + "'");
   }

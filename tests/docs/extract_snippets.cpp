@@ -24,7 +24,7 @@
 
 namespace {
 
-const std::set<std::string> yaml_loaders{"perception-config", "colour-config", "scene", "sequence"};
+const std::set<std::string> yaml_loaders{"perception-config", "colour-config", "scene", "sequence", "lut-hsv-boxes"};
 const std::set<std::string> other_cpp_names{"c++", "cxx", "cc", "cplusplus", "hpp", "h++"};
 const char* const raw_delimiter = "parvis_yaml";
 
@@ -169,8 +169,8 @@ void add_yaml(const Block& block, const std::string& name, Output& out) {
   const std::string where = name + ":" + std::to_string(block.fence_line);
   if (block.words.empty())
     throw std::runtime_error(where +
-                             ": a yaml block names its loader (perception-config, colour-config, scene, "
-                             "sequence) or is a fragment");
+                             ": a yaml block names its loader (perception-config, colour-config, scene, sequence, "
+                             "lut-hsv-boxes) or is a fragment");
   const std::string& loader = block.words.front();
   if (loader.compare(0, 8, "fragment") == 0) {
     if (block.words.size() < 2 && loader.size() <= 9)
@@ -178,8 +178,9 @@ void add_yaml(const Block& block, const std::string& name, Output& out) {
     return;
   }
   if (yaml_loaders.count(loader) == 0 || block.words.size() > 1)
-    throw std::runtime_error(where + ": unknown yaml loader '" + loader +
-                             "' (expected perception-config, colour-config, scene, sequence or fragment)");
+    throw std::runtime_error(
+        where + ": unknown yaml loader '" + loader +
+        "' (expected perception-config, colour-config, scene, sequence, lut-hsv-boxes or fragment)");
   std::string text;
   for (const std::string& line : block.lines) text += line + "\n";
   if (text.find(std::string(")") + raw_delimiter + "\"") != std::string::npos)
