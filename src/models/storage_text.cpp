@@ -159,10 +159,13 @@ void check_storage_text(const std::string& text, const std::string& source, Stor
 void open_storage_text(cv::FileStorage& storage, const std::string& text, const std::string& source,
                        StorageSyntax syntax) {
   check_storage_text(text, source, syntax);
+  // OpenCV 4.6 keeps an inline "# comment" as part of a plain string or boolean value. What OpenCV
+  // reads is checked too: the checks of the original text see what stripping removes (a lone
+  // carriage return inside a comment), those of the stripped text the shape OpenCV parses.
+  const std::string uncommented = text.front() == '{' ? text : strip_yaml_comments(text);
+  if (uncommented != text) check_storage_text(uncommented, source, syntax);
   const std::string invalid = source + ": not valid " + (syntax == StorageSyntax::yaml_only ? "YAML" : "YAML or JSON");
   try {
-    // OpenCV 4.6 keeps an inline "# comment" as part of a plain string or boolean value.
-    const std::string uncommented = text.front() == '{' ? text : strip_yaml_comments(text);
     storage.open(uncommented, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const std::exception& e) {
     // cv::Exception, and std::length_error that OpenCV's reader lets escape on some malformed maps.

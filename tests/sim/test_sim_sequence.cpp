@@ -517,10 +517,11 @@ TEST(SimSequence, TheDocumentedExampleParses) {
   std::ifstream in(path);
   if (!in) GTEST_SKIP() << path << " not found";
   const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto begin = doc.find("```yaml\n"), end = doc.find("```", begin + 8);
+  const std::string fence = "```yaml sequence\n";  // the fence DocSnippets loads as a sequence
+  const auto begin = doc.find(fence), end = doc.find("```", begin + fence.size());
   ASSERT_NE(begin, std::string::npos);
   ASSERT_NE(end, std::string::npos);
-  const Sequence s = Sequence::parse(doc.substr(begin + 8, end - begin - 8));
+  const Sequence s = Sequence::parse(doc.substr(begin + fence.size(), end - begin - fence.size()));
   EXPECT_EQ(s.name, "lob");
   ASSERT_EQ(s.motions.size(), 1u);
   const Sequence lob = tracking_sequence("lob");
