@@ -25,8 +25,8 @@ struct PixelRect {
 inline PixelRect pixel_rect(const YoloBox& b, int width, int height) {
   // A pixel is inside when its centre is: lo <= x + 0.5 < hi.
   auto first = [](double lo, int size) {
-    const double v = std::ceil(lo - 0.5);
-    return v < 0 ? 0 : v > size ? size : static_cast<int>(v);
+    const double v = std::ceil(lo - 0.5);  // NaN when a huge box gives inf - inf: no pixels
+    return !(v >= 0) ? 0 : v > size ? size : static_cast<int>(v);
   };
   const double x_lo = (b.xc - b.w / 2) * width, y_lo = (b.yc - b.h / 2) * height;
   return {first(x_lo, width), first(y_lo, height), first(x_lo + b.w * width, width),

@@ -4,7 +4,8 @@ file(GLOB PARVIS_FUZZERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cp
 foreach(source IN LISTS PARVIS_FUZZERS)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE parvis::parvis parvis::cpu_bodies parvis::sim parvis_oracles)
+  # parvis_eval: fuzz_lut_tool_readers reads with the parvis_lut tool's own headers.
+  target_link_libraries(${name} PRIVATE parvis::parvis parvis::cpu_bodies parvis::sim parvis_oracles parvis_eval)
   # fuzz_storage_text drives the private YAML check of src/models directly.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
