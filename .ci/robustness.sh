@@ -4,7 +4,7 @@
 #   asan: the whole test suite (OpenCL on PoCL included) under AddressSanitizer + UBSan, leaks on;
 #   tsan: the CPU tests (thread pool, every kernel, the concurrency tests) under ThreadSanitizer,
 #         in a build without OpenCL;
-#   fuzz: every tests/fuzz/fuzz_* harness for PARVIS_FUZZ_SECONDS (default 20) on a copy of its corpus.
+#   fuzz: every tests/fuzz/fuzz_* harness for PARVIS_FUZZ_SECONDS (default 10) on a copy of its corpus.
 # Any finding fails the script. Usage: bash .ci/robustness.sh [asan] [tsan] [fuzz] (default: all).
 #
 # To stay inside CI's time, the ASan tests and the fuzzers share one build: the asan preset plus
@@ -16,7 +16,9 @@ cd "$root"
 steps=("$@")
 ((${#steps[@]})) || steps=(asan tsan fuzz)
 jobs="${PARVIS_JOBS:-$(nproc)}"  # PARVIS_JOBS=1 on a shared machine
-fuzz_seconds="${PARVIS_FUZZ_SECONDS:-20}"
+# 10 s each keeps CI near its time budget with 17 harnesses; a fixed seed (below) makes the same
+# inputs run every time, and PARVIS_FUZZ_SECONDS=600 is the setting for fuzzing by hand.
+fuzz_seconds="${PARVIS_FUZZ_SECONDS:-10}"
 # A fixed seed makes CI's fuzzing repeatable: the same tree tries the same inputs in the same order,
 # so a CI verdict does not depend on luck and a finding reproduces. PARVIS_FUZZ_SEED=0 picks a new
 # seed each run, for fuzzing by hand.

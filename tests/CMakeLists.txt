@@ -66,7 +66,10 @@ if(PARVIS_DATA_DIR)
 endif()
 
 # Every code block of the README and docs/ compiled, the runnable ones run, the YAML ones loaded.
-add_subdirectory(docs)
+# With the examples: the sanitizer builds leave both out (their time goes to the library's tests).
+if(PARVIS_BUILD_EXAMPLES)
+  add_subdirectory(docs)
+endif()
 
 # The demo on hostile input (a PNG bomb) and under memory caps: an error, never an abort.
 if(PARVIS_BUILD_EXAMPLES)
