@@ -39,13 +39,18 @@ if [ "$mode" = demo ]; then
   "$build/examples/parvis_demo" --backend "${PARVIS_BACKEND:-auto}" --out "${PARVIS_OUT:-.}"
   exit 0
 fi
+t0=$SECONDS
 cmake --build "$build" -j "$jobs"
+echo "quickstart: build took $((SECONDS - t0)) s"
 
 # OpenCL tests run on PoCL and must not be skipped: no device is a failure, said plainly.
 if ! "$build/tests/parvis_tests" --gtest_filter='ExecutorSelection.OpenClDevicesByIndexTypeAndName' > /dev/null 2>&1; then
   echo "quickstart: no usable OpenCL device (PoCL missing?): the OpenCL tests will fail" >&2
 fi
+t0=$SECONDS
 (cd "$build" && ctest --output-on-failure -j "$jobs")
+echo "quickstart: ctest took $((SECONDS - t0)) s"
+t0=$SECONDS
 
 echo "quickstart: downstream project against the installed package"
 prefix="$build/install"
@@ -75,6 +80,7 @@ cmake --build "$build/downstream-subdir" -j "$jobs" > /dev/null
 
 echo "quickstart: benchmarks start"
 PARVIS_BENCH_BACKENDS=cpu "$build/bench/parvis_bench" --benchmark_filter='lut_segment/cpu/512x424' --benchmark_min_time=0.01 > /dev/null
+echo "quickstart: downstream checks and benchmark start took $((SECONDS - t0)) s"
 if [ "${PARVIS_SANITIZERS:-1}" != 0 ]; then
   bash "$root/.ci/robustness.sh"
 fi
