@@ -38,8 +38,8 @@ void map_rows(const CameraModel& model, const ConstHostView& depth, const std::i
     const cpu::KinectProjector project{map_x, y_c, k->colour.shift_m, k->colour.fx, k->colour.cx + 0.5f, cw};
 #if PARVIS_REGISTRATION_AVX2
     if (cpu::cpu_has_avx2()) {
-      cpu::map_rows_kinect_avx2<Depth, Channels, ColourNow>(depth, sample, project, k->depth, z_min, z_max, cw, colour,
-                                                            lut, out, y0, y1);
+      cpu::map_rows_avx2<Depth, cpu::KinectProjector, cpu::KinectProjector8, Channels, ColourNow>(
+          depth, sample, project, k->depth, z_min, z_max, cw, colour, lut, out, y0, y1);
       return;
     }
 #endif
@@ -50,6 +50,13 @@ void map_rows(const CameraModel& model, const ConstHostView& depth, const std::i
     cpu::GenericProjector project{g->depth, g->colour, {}, {}, g->depth_shift_mm};
     for (int i = 0; i < 9; ++i) project.r[i] = g->rotation[static_cast<std::size_t>(i)];
     for (int i = 0; i < 3; ++i) project.t[i] = g->translation_mm[static_cast<std::size_t>(i)];
+#if PARVIS_REGISTRATION_AVX2
+    if (cpu::cpu_has_avx2()) {
+      cpu::map_rows_avx2<Depth, cpu::GenericProjector, cpu::GenericProjector8, Channels, ColourNow>(
+          depth, sample, project, g->depth, z_min, z_max, cw, colour, lut, out, y0, y1);
+      return;
+    }
+#endif
     cpu::map_rows<Depth, cpu::GenericProjector, Channels, ColourNow>(depth, sample, project, g->depth, z_min, z_max, cw,
                                                                      colour, lut, out, y0, y1);
   }

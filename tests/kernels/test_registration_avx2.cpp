@@ -1,9 +1,11 @@
-// The AVX2 map pass of the Kinect model (parvis/cpu/registration.hpp, map_rows_kinect_avx2)
-// against the scalar map_rows, bit for bit, on every output. The backend tests reach only the
-// AVX2 pass on this machine and only at 512 columns, so this compares the two bodies directly:
-// random tables (no sample, y_c outside, positions outside on both sides), random depth with
-// out-of-range, zero, NaN and infinite samples, odd widths that leave a scalar tail, padded
-// strides, u16 and f32 depth, 3 and 4 colour channels, with and without the colour copy and LUT.
+// The AVX2 map pass (parvis/cpu/registration.hpp, map_rows_avx2) of both camera models against
+// the scalar map_rows, bit for bit, on every output. The generic rig runs with and without lens
+// distortion of the colour camera, a depth shift and a rotated, translated colour camera. The backend tests reach only
+// the AVX2 pass on this machine and only at 512 columns, so this compares the two bodies directly: random tables (no
+// sample, y_c outside, positions outside on both sides), random depth with out-of-range, zero, NaN and infinite
+// samples, odd widths that leave a scalar tail, padded strides, u16 and f32 depth, 3 and 4 colour channels, with and
+// without the colour copy and LUT.
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -46,8 +48,10 @@ void expect_same_bytes(const HostImage& a, const HostImage& b, const char* what)
     ASSERT_EQ(0, std::memcmp(va.row(y), vb.row(y), va.row_bytes())) << what << " differs in row " << y;
 }
 
+enum class Model { kinect, generic, generic_distorted };
+
 template <typename Depth, int Channels, bool ColourNow>
-void compare(int w, int h, unsigned seed, bool with_lut) {
+void compare(int w, int h, unsigned seed, bool with_lut, Model model = Model::kinect) {
   std::mt19937 rng(seed);
   const int cw = 97, ch = 61;
   const std::size_t n = static_cast<std::size_t>(w) * h;
@@ -88,12 +92,27 @@ void compare(int w, int h, unsigned seed, bool with_lut) {
   if (with_lut) lut = {table.data(), {2, 2, 2, 12, 6}};
   const parvis::PinholeCamera d{w, h, 365.5f, 365.5f, 0.45f * w, 0.52f * h, 0.09f, -0.27f, 0.09f, 0.0f, 0.0f};
   // With map_x in (-0.7, 0.8), x_c reaches from below 0 to past the colour width.
-  const cpu::KinectProjector project{map_x.data(), y_c.data(), 52.0f, 1081.37f * 0.1f, 48.5f, cw};
+  const cpu::KinectProjector kinect{map_x.data(), y_c.data(), 52.0f, 1081.37f * 0.1f, 48.5f, cw};
+  // The colour camera 52 mm to the side, turned by a few degrees, seeing a window of the depth view:
+  // positions fall inside and outside on every side.
+  parvis::PinholeCamera c{cw, ch, 150.0f, 151.0f, 47.5f, 30.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  if (model == Model::generic_distorted) {
+    c.k1 = 0.18f, c.k2 = -0.41f, c.k3 = 0.2f, c.p1 = 0.003f, c.p2 = -0.002f;
+  }
+  const float a = 0.05f, ca = std::cos(a), sa = std::sin(a);
+  const cpu::GenericProjector generic{d, c, {ca, 0, sa, 0, 1, 0, -sa, 0, ca}, {-52.0f, 3.0f, 1.5f}, 2.5f};
   Outputs scalar(w, h, cf), vector(w, h, cf);
-  cpu::map_rows<Depth, cpu::KinectProjector, Channels, ColourNow>(
-      depth.view(), sample.data(), project, d, 500.0f, 4500.0f, cw, colour.view(), lut, scalar.views(), 0, h);
-  cpu::map_rows_kinect_avx2<Depth, Channels, ColourNow>(depth.view(), sample.data(), project, d, 500.0f, 4500.0f, cw,
-                                                        colour.view(), lut, vector.views(), 0, h);
+  if (model == Model::kinect) {
+    cpu::map_rows<Depth, cpu::KinectProjector, Channels, ColourNow>(
+        depth.view(), sample.data(), kinect, d, 500.0f, 4500.0f, cw, colour.view(), lut, scalar.views(), 0, h);
+    cpu::map_rows_avx2<Depth, cpu::KinectProjector, cpu::KinectProjector8, Channels, ColourNow>(
+        depth.view(), sample.data(), kinect, d, 500.0f, 4500.0f, cw, colour.view(), lut, vector.views(), 0, h);
+  } else {
+    cpu::map_rows<Depth, cpu::GenericProjector, Channels, ColourNow>(
+        depth.view(), sample.data(), generic, d, 500.0f, 4500.0f, cw, colour.view(), lut, scalar.views(), 0, h);
+    cpu::map_rows_avx2<Depth, cpu::GenericProjector, cpu::GenericProjector8, Channels, ColourNow>(
+        depth.view(), sample.data(), generic, d, 500.0f, 4500.0f, cw, colour.view(), lut, vector.views(), 0, h);
+  }
   expect_same_bytes(scalar.undistorted, vector.undistorted, "undistorted");
   expect_same_bytes(scalar.index, vector.index, "index");
   expect_same_bytes(scalar.registered, vector.registered, "registered");
@@ -107,8 +126,10 @@ void compare(int w, int h, unsigned seed, bool with_lut) {
   // Both positions and the index must have valid and invalid entries, or the test proves little.
   int valid = 0;
   for (const std::int32_t p : scalar.position) valid += p != cpu::no_position;
-  EXPECT_GT(valid, static_cast<int>(n / 4));
-  EXPECT_LT(valid, static_cast<int>(n * 3 / 4));
+  if (model == Model::kinect || w > 100) {  // a 7-pixel-wide view of the generic rig lies inside
+    EXPECT_GT(valid, static_cast<int>(n / 4));
+    EXPECT_LT(valid, static_cast<int>(n * 3 / 4));
+  }
   EXPECT_TRUE(vector.cloud.guard_intact() && vector.registered.guard_intact() && vector.index.guard_intact());
 }
 
@@ -121,6 +142,19 @@ TEST(RegistrationAvx2, MatchesScalarMapPass) {
     compare<float, 4, false>(w, 19, 4u + static_cast<unsigned>(w), true);
     compare<std::uint16_t, 3, true>(w, 17, 5u + static_cast<unsigned>(w), false);
   }
+}
+
+TEST(RegistrationAvx2, GenericModelMatchesScalarMapPass) {
+  if (!cpu::cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+  for (const Model model : {Model::generic, Model::generic_distorted})
+    for (const int w : {512, 509, 263, 7}) {
+      const unsigned seed = 11u * static_cast<unsigned>(w) + static_cast<unsigned>(model);
+      compare<std::uint16_t, 4, false>(w, 23, seed + 1, false, model);
+      compare<std::uint16_t, 4, true>(w, 23, seed + 2, true, model);
+      compare<float, 3, true>(w, 19, seed + 3, true, model);
+      compare<float, 4, false>(w, 19, seed + 4, true, model);
+      compare<std::uint16_t, 3, true>(w, 17, seed + 5, false, model);
+    }
 }
 
 }  // namespace

@@ -306,26 +306,106 @@ void map_rows(const ConstHostView& depth, const std::int32_t* sample, const Proj
 
 #if PARVIS_REGISTRATION_AVX2
 
-// map_rows for the Kinect v2 model, eight pixels at a time: the same formulas in the same order,
-// multiply then add (no fused multiply-add) and correctly rounded division, so every output bit
-// equals the scalar pass's. The raw depth samples are gathered with scalar loads first (a 32-bit
-// gather of u16 samples could read past the image), the colour is copied by a scalar loop after.
-template <typename Depth, int Channels, bool ColourNow>
-__attribute__((target("avx2"))) void map_rows_kinect_avx2(const ConstHostView& depth, const std::int32_t* sample,
-                                                          const KinectProjector& project, const PinholeCamera& d,
-                                                          float z_min, float z_max, int colour_width,
-                                                          const ConstHostView& colour, const SegmentTable& lut,
-                                                          const RegistrationViews& out, int y0, int y1) {
+// The colour positions of eight pixels, as the scalar projectors compute them: `valid` lanes are
+// all ones where the pixel has a position (xc, yc); the other lanes of xc and yc are garbage.
+struct ColourPositions8 {
+  __m256i valid, xc, yc;
+};
+
+// KinectProjector, eight pixels at a time.
+struct KinectProjector8 {
+  const KinectProjector& scalar;
+  __m256 shift_m, fx, cx_half, minus_one, width;
+
+  __attribute__((target("avx2"))) explicit KinectProjector8(const KinectProjector& p)
+      : scalar(p),
+        shift_m(_mm256_set1_ps(p.shift_m)),
+        fx(_mm256_set1_ps(p.fx)),
+        cx_half(_mm256_set1_ps(p.cx_plus_half)),
+        minus_one(_mm256_set1_ps(-1.0f)),
+        width(_mm256_set1_ps(static_cast<float>(p.colour_width))) {}
+
+  __attribute__((target("avx2"))) __m256 depth(__m256 raw) const { return raw; }
+  // SPEC 1a per frame: x_c, range-tested as a float before the truncating conversion.
+  __attribute__((target("avx2"))) ColourPositions8 operator()(std::size_t i, __m256, __m256, __m256 z,
+                                                              __m256 measured) const {
+    const __m256 map_x = _mm256_loadu_ps(scalar.map_x + i);
+    const __m256i yc = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(scalar.y_c + i));
+    const __m256 xcf = _mm256_add_ps(_mm256_mul_ps(_mm256_add_ps(map_x, _mm256_div_ps(shift_m, z)), fx), cx_half);
+    const __m256 inside =
+        _mm256_and_ps(_mm256_cmp_ps(xcf, minus_one, _CMP_GT_OQ), _mm256_cmp_ps(xcf, width, _CMP_LT_OQ));
+    const __m256i valid = _mm256_castps_si256(_mm256_and_ps(
+        _mm256_and_ps(measured, inside), _mm256_castsi256_ps(_mm256_cmpgt_epi32(yc, _mm256_set1_epi32(-1)))));
+    return {valid, _mm256_cvttps_epi32(_mm256_and_ps(_mm256_castsi256_ps(valid), xcf)), yc};
+  }
+};
+
+// Short names that keep GenericProjector8's formulas readable against the scalar ones.
+__attribute__((target("avx2"))) inline __m256 mul(__m256 a, __m256 b) { return _mm256_mul_ps(a, b); }
+__attribute__((target("avx2"))) inline __m256 add(__m256 a, __m256 b) { return _mm256_add_ps(a, b); }
+
+// GenericProjector, eight pixels at a time: the point (the cloud's X and Y), the rigid transform,
+// the division by depth and the colour camera's distortion (distort_normalised), each product and
+// sum in the scalar order.
+struct GenericProjector8 {
+  const GenericProjector& scalar;
+  __m256 shift, r[9], t[3], k1, k2, k3, p1, p2, two_p1, two_p2, one, two, fx, fy, cx, cy, half, minus_one, width,
+      height;
+
+  __attribute__((target("avx2"))) explicit GenericProjector8(const GenericProjector& p) : scalar(p) {
+    const PinholeCamera& c = p.colour_camera;
+    shift = _mm256_set1_ps(p.depth_shift);
+    for (int k = 0; k < 9; ++k) r[k] = _mm256_set1_ps(p.r[k]);
+    for (int k = 0; k < 3; ++k) t[k] = _mm256_set1_ps(p.t[k]);
+    k1 = _mm256_set1_ps(c.k1), k2 = _mm256_set1_ps(c.k2), k3 = _mm256_set1_ps(c.k3);
+    p1 = _mm256_set1_ps(c.p1), p2 = _mm256_set1_ps(c.p2);
+    two_p1 = _mm256_set1_ps(2.0f * c.p1), two_p2 = _mm256_set1_ps(2.0f * c.p2);
+    one = _mm256_set1_ps(1.0f), two = _mm256_set1_ps(2.0f), half = _mm256_set1_ps(0.5f);
+    fx = _mm256_set1_ps(c.fx), fy = _mm256_set1_ps(c.fy), cx = _mm256_set1_ps(c.cx), cy = _mm256_set1_ps(c.cy);
+    minus_one = _mm256_set1_ps(-1.0f);
+    width = _mm256_set1_ps(static_cast<float>(c.width)), height = _mm256_set1_ps(static_cast<float>(c.height));
+  }
+
+  __attribute__((target("avx2"))) __m256 depth(__m256 raw) const { return _mm256_add_ps(raw, shift); }
+  __attribute__((target("avx2"))) ColourPositions8 operator()(std::size_t, __m256 px, __m256 py, __m256 z,
+                                                              __m256 measured) const {
+    const __m256 qx = add(add(add(mul(r[0], px), mul(r[1], py)), mul(r[2], z)), t[0]);
+    const __m256 qy = add(add(add(mul(r[3], px), mul(r[4], py)), mul(r[5], z)), t[1]);
+    const __m256 qz = add(add(add(mul(r[6], px), mul(r[7], py)), mul(r[8], z)), t[2]);
+    const __m256 in_front = _mm256_cmp_ps(qz, _mm256_setzero_ps(), _CMP_GT_OQ);
+    const __m256 u = _mm256_div_ps(qx, qz), v = _mm256_div_ps(qy, qz);
+    const __m256 r2 = add(mul(u, u), mul(v, v));
+    const __m256 kr = add(one, mul(add(mul(add(mul(k3, r2), k2), r2), k1), r2));
+    const __m256 xd = add(add(mul(u, kr), mul(p2, add(r2, mul(mul(two, u), u)))), mul(mul(two_p1, u), v));
+    const __m256 yd = add(add(mul(v, kr), mul(p1, add(r2, mul(mul(two, v), v)))), mul(mul(two_p2, u), v));
+    const __m256 xcf = add(add(mul(fx, xd), cx), half), ycf = add(add(mul(fy, yd), cy), half);
+    const __m256 inside =
+        _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(xcf, minus_one, _CMP_GT_OQ), _mm256_cmp_ps(xcf, width, _CMP_LT_OQ)),
+                      _mm256_and_ps(_mm256_cmp_ps(ycf, minus_one, _CMP_GT_OQ), _mm256_cmp_ps(ycf, height, _CMP_LT_OQ)));
+    const __m256 valid = _mm256_and_ps(_mm256_and_ps(measured, in_front), inside);
+    return {_mm256_castps_si256(valid), _mm256_cvttps_epi32(_mm256_and_ps(valid, xcf)),
+            _mm256_cvttps_epi32(_mm256_and_ps(valid, ycf))};
+  }
+};
+
+// map_rows eight pixels at a time, for either model: the same formulas in the same order, multiply
+// then add (no fused multiply-add) and correctly rounded division, so every output bit equals the
+// scalar pass's. The raw depth samples are gathered with scalar loads first (a 32-bit gather of
+// u16 samples could read past the image), the colour is copied by a scalar loop after.
+template <typename Depth, typename Projector, typename Projector8, int Channels, bool ColourNow>
+__attribute__((target("avx2"))) void map_rows_avx2(const ConstHostView& depth, const std::int32_t* sample,
+                                                   const Projector& project, const PinholeCamera& d, float z_min,
+                                                   float z_max, int colour_width, const ConstHostView& colour,
+                                                   const SegmentTable& lut, const RegistrationViews& out, int y0,
+                                                   int y1) {
   constexpr int chunk = 256;  // pixels per gathered run
   alignas(32) float raw[chunk];
+  const Projector8 project8(project);
   const int width = depth.width;
   const __m256 nan = _mm256_set1_ps(std::numeric_limits<float>::quiet_NaN());
   const __m256 zero = _mm256_setzero_ps();
   const __m256 vz_min = _mm256_set1_ps(z_min), vz_max = _mm256_set1_ps(z_max);
   const __m256 cx = _mm256_set1_ps(d.cx), fx = _mm256_set1_ps(d.fx), fy = _mm256_set1_ps(d.fy);
-  const __m256 shift_m = _mm256_set1_ps(project.shift_m), cfx = _mm256_set1_ps(project.fx);
-  const __m256 cx_half = _mm256_set1_ps(project.cx_plus_half);
-  const __m256 minus_one = _mm256_set1_ps(-1.0f), cw = _mm256_set1_ps(static_cast<float>(project.colour_width));
   const __m256i none = _mm256_set1_epi32(-1), vcolour_width = _mm256_set1_epi32(colour_width);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   // Interleaving X, Y, Z of eight pixels into three vectors of xyz triples.
@@ -350,15 +430,17 @@ __attribute__((target("avx2"))) void map_rows_kinect_avx2(const ConstHostView& d
       for (; x + 8 <= c1; x += 8) {
         const std::size_t i = row_start + static_cast<std::size_t>(x);
         const __m256i s = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sample + i));
-        const __m256 z = _mm256_load_ps(raw + (x - c0));
+        const __m256 z = project8.depth(_mm256_load_ps(raw + (x - c0)));
         const __m256 has_sample = _mm256_castsi256_ps(_mm256_xor_si256(_mm256_cmpeq_epi32(s, none), none));
         const __m256 measured =
             _mm256_and_ps(_mm256_and_ps(has_sample, _mm256_cmp_ps(z, zero, _CMP_GT_OQ)),
                           _mm256_and_ps(_mm256_cmp_ps(z, vz_min, _CMP_GE_OQ), _mm256_cmp_ps(z, vz_max, _CMP_LE_OQ)));
         _mm256_storeu_ps(row.undistorted + x, _mm256_and_ps(measured, z));
         const __m256 xf = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(x), lane));
-        const __m256 px = _mm256_blendv_ps(nan, _mm256_div_ps(_mm256_mul_ps(_mm256_sub_ps(xf, cx), z), fx), measured);
-        const __m256 py = _mm256_blendv_ps(nan, _mm256_div_ps(_mm256_mul_ps(ym, z), fy), measured);
+        const __m256 point_x = _mm256_div_ps(_mm256_mul_ps(_mm256_sub_ps(xf, cx), z), fx);
+        const __m256 point_y = _mm256_div_ps(_mm256_mul_ps(ym, z), fy);
+        const __m256 px = _mm256_blendv_ps(nan, point_x, measured);
+        const __m256 py = _mm256_blendv_ps(nan, point_y, measured);
         const __m256 pz = _mm256_blendv_ps(nan, z, measured);
         const __m256 ax = _mm256_permutevar8x32_ps(px, perm_x);
         const __m256 ay = _mm256_permutevar8x32_ps(py, perm_y);
@@ -367,25 +449,17 @@ __attribute__((target("avx2"))) void map_rows_kinect_avx2(const ConstHostView& d
         _mm256_storeu_ps(xyz, _mm256_blend_ps(_mm256_blend_ps(ax, ay, 0x92), az, 0x24));
         _mm256_storeu_ps(xyz + 8, _mm256_blend_ps(_mm256_blend_ps(ax, ay, 0x24), az, 0x49));
         _mm256_storeu_ps(xyz + 16, _mm256_blend_ps(_mm256_blend_ps(ax, ay, 0x49), az, 0x92));
-        // SPEC 1a per frame: x_c, range-tested as a float before the truncating conversion.
-        const __m256 map_x = _mm256_loadu_ps(project.map_x + i);
-        const __m256i yc = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(project.y_c + i));
-        const __m256 xcf = _mm256_add_ps(_mm256_mul_ps(_mm256_add_ps(map_x, _mm256_div_ps(shift_m, z)), cfx), cx_half);
-        const __m256 inside =
-            _mm256_and_ps(_mm256_cmp_ps(xcf, minus_one, _CMP_GT_OQ), _mm256_cmp_ps(xcf, cw, _CMP_LT_OQ));
-        const __m256i valid = _mm256_castps_si256(
-            _mm256_and_ps(_mm256_and_ps(measured, inside), _mm256_castsi256_ps(_mm256_cmpgt_epi32(yc, none))));
-        const __m256i xc = _mm256_cvttps_epi32(_mm256_and_ps(_mm256_castsi256_ps(valid), xcf));
-        const __m256i packed = _mm256_or_si256(_mm256_slli_epi32(yc, 16), xc);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.position + x), _mm256_blendv_epi8(none, packed, valid));
-        const __m256i flat = _mm256_add_epi32(_mm256_mullo_epi32(yc, vcolour_width), xc);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.index + x), _mm256_blendv_epi8(none, flat, valid));
-        lo = _mm256_min_epi32(lo, _mm256_blendv_epi8(_mm256_set1_epi32(empty_span.lo), yc, valid));
-        hi = _mm256_max_epi32(hi, _mm256_blendv_epi8(_mm256_set1_epi32(empty_span.hi), yc, valid));
+        const ColourPositions8 c = project8(i, point_x, point_y, z, measured);
+        const __m256i packed = _mm256_or_si256(_mm256_slli_epi32(c.yc, 16), c.xc);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.position + x), _mm256_blendv_epi8(none, packed, c.valid));
+        const __m256i flat = _mm256_add_epi32(_mm256_mullo_epi32(c.yc, vcolour_width), c.xc);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.index + x), _mm256_blendv_epi8(none, flat, c.valid));
+        lo = _mm256_min_epi32(lo, _mm256_blendv_epi8(_mm256_set1_epi32(empty_span.lo), c.yc, c.valid));
+        hi = _mm256_max_epi32(hi, _mm256_blendv_epi8(_mm256_set1_epi32(empty_span.hi), c.yc, c.valid));
       }
       for (; x < c1; ++x) {  // the tail of a width that is not a multiple of eight, as map_rows does it
         const std::size_t i = row_start + static_cast<std::size_t>(x);
-        const float z = raw[x - c0];
+        const float z = project.depth(raw[x - c0]);
         map_pixel(project, d, sample[i] != no_position && is_measurement(z, z_min, z_max), z, colour_width, x, y, i,
                   row, span);
       }
