@@ -1,4 +1,4 @@
-// pipeline/<ball|obstacles|both>/<variant>/512x424 on the rendered default scene: both backends,
+// pipeline/<ball|obstacles|both|both_from_host>/<variant>/512x424 on the rendered default scene: both backends,
 // per stage (counters, ms per frame) and whole, beside a memcpy of the frame's input bytes
 // (depth + colour).
 #include <map>
@@ -24,7 +24,8 @@ const Scene& scene() {
   return s;
 }
 
-enum class Part { ball, obstacles, both };
+// both_from_host: Perception::process on the host buffers, as a robot's capture loop calls it.
+enum class Part { ball, obstacles, both, both_from_host };
 
 void run(benchmark::State& state, const std::string& backend, Part part) {
   const auto& ex = parvis_bench::executor(backend);
@@ -47,6 +48,10 @@ void run(benchmark::State& state, const std::string& backend, Part part) {
   auto frame = [&] {
     if (part == Part::both) {
       perception.process(depth, colour);
+      return;
+    }
+    if (part == Part::both_from_host) {
+      perception.process(parvis::host_view(s.frame.depth), parvis::host_view(s.frame.colour));
       return;
     }
     registration.run(depth, colour, lut);
@@ -79,6 +84,8 @@ const bool registered = [] {
                       [backend](benchmark::State& s) { run(s, backend, Part::obstacles); });
     parvis_bench::add("pipeline/both/" + backend + size,
                       [backend](benchmark::State& s) { run(s, backend, Part::both); });
+    parvis_bench::add("pipeline/both_from_host/" + backend + size,
+                      [backend](benchmark::State& s) { run(s, backend, Part::both_from_host); });
   }
   // The frame's input: 512x424 float depth and a 1920x1080 BGR colour image.
   parvis_bench::add_memcpy("pipeline/both/memcpy" + size, 512 * 424 * 4 + 1920 * 1080 * 3);

@@ -50,7 +50,9 @@ class Perception {
   // the colour camera's size; both Images on this executor (wrap host memory to avoid copies).
   // The result lives in the plan until the next process(); warm frames allocate nothing.
   const Detections& process(const Image& depth, const Image& colour);
-  // The same from host memory: copied into device images the plan owns.
+  // The same from host memory. The CPU backend reads it in place (no copy; it is only read, and no
+  // work on it is left queued when this returns or throws); OpenCL copies it into device images the
+  // plan owns. The views are checked as Executor::wrap and upload check them.
   const Detections& process(const ConstHostView& depth, const ConstHostView& colour);
 
   void set_pose(const Eigen::Isometry3f& robot_from_camera);

@@ -115,6 +115,29 @@ const Detections& Perception::process(const Image& depth, const Image& colour) {
 }
 
 const Detections& Perception::process(const ConstHostView& depth, const ConstHostView& colour) {
+  validate_view(depth, "Perception::process", "depth");
+  validate_view(colour, "Perception::process", "colour");
+  if (executor_.backend() == Backend::cpu) {
+    // The CPU backend reads host memory where it lies: copying the 7 MB of a Kinect frame cost more
+    // than the registration's map pass. The kernels only read their inputs, so the const views are
+    // wrapped as they are; nothing queued may still read them once this returns, normally or not.
+    const Image depth_image = executor_.wrap(
+        HostView{const_cast<std::uint8_t*>(depth.data), depth.width, depth.height, depth.stride, depth.format});
+    const Image colour_image = executor_.wrap(
+        HostView{const_cast<std::uint8_t*>(colour.data), colour.width, colour.height, colour.stride, colour.format});
+    try {
+      const Detections& out = process(depth_image, colour_image);
+      executor_.finish();
+      return out;
+    } catch (...) {
+      try {
+        executor_.finish();
+      } catch (const Error&) {
+        // The frame's own failure is the one to report.
+      }
+      throw;
+    }
+  }
   if (depth_upload_.empty() || depth_upload_.width() != depth.width || depth_upload_.height() != depth.height ||
       depth_upload_.format() != depth.format)
     depth_upload_ = executor_.allocate(depth.width, depth.height, depth.format);

@@ -126,6 +126,44 @@ TEST_P(PerceptionTest, EveryStageIsTimed) {
   EXPECT_TRUE(detect(ex(), default_frame(), quiet).stages.empty());
 }
 
+// Host buffers (read in place on the CPU backend, uploaded on OpenCL) give exactly the detections
+// of device images, also when the host rows are padded (a window of a larger cv::Mat), and the
+// host memory is left as it was.
+TEST_P(PerceptionTest, HostBuffersGiveTheDetectionsOfDeviceImages) {
+  const Rendered& r = default_frame();
+  PerceptionConfig config;
+  config.profile = false;
+  config.registration.colour_format = parvis::PixelFormat::bgr8;
+  parvis::Perception from_host(ex(), r.model, parvis_examples::scene_lut(), r.frame.robot_from_depth, config);
+  parvis::Perception from_device(ex(), r.model, parvis_examples::scene_lut(), r.frame.robot_from_depth, config);
+  cv::Mat depth_store(r.frame.depth.rows + 3, r.frame.depth.cols + 5, r.frame.depth.type(), cv::Scalar(0));
+  cv::Mat colour_store(r.frame.colour.rows + 2, r.frame.colour.cols + 7, r.frame.colour.type(), cv::Scalar(0));
+  const cv::Mat depth = depth_store(cv::Rect(3, 1, r.frame.depth.cols, r.frame.depth.rows));
+  const cv::Mat colour = colour_store(cv::Rect(5, 2, r.frame.colour.cols, r.frame.colour.rows));
+  r.frame.depth.copyTo(depth);
+  r.frame.colour.copyTo(colour);
+  const cv::Mat depth_before = depth_store.clone(), colour_before = colour_store.clone();
+  const parvis::Image depth_image = ex().upload(parvis::host_view(r.frame.depth));
+  const parvis::Image colour_image = ex().upload(parvis::host_view(r.frame.colour));
+  for (int frame = 0; frame < 2; ++frame) {
+    const Detections a = from_host.process(parvis::host_view(depth), parvis::host_view(colour));
+    const Detections& b = from_device.process(depth_image, colour_image);
+    ASSERT_EQ(a.balls.size(), b.balls.size());
+    ASSERT_GE(a.balls.size(), 2u);
+    for (std::size_t i = 0; i < a.balls.size(); ++i) {
+      EXPECT_EQ(a.balls[i].pixels, b.balls[i].pixels);
+      EXPECT_EQ(a.balls[i].robot, b.balls[i].robot);
+    }
+    ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+    for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
+      EXPECT_EQ(a.obstacles[i].points, b.obstacles[i].points);
+      EXPECT_EQ(a.obstacles[i].position, b.obstacles[i].position);
+    }
+  }
+  EXPECT_EQ(cv::norm(depth_store, depth_before, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(colour_store, colour_before, cv::NORM_INF), 0.0);
+}
+
 TEST_P(PerceptionTest, WrongFramesAreErrors) {
   const Rendered& r = default_frame();
   parvis::Perception perception(ex(), r.model, parvis_examples::scene_lut(), r.frame.robot_from_depth);
