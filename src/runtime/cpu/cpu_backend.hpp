@@ -7,6 +7,7 @@
 // pay a futex wake-up), and loops whose work is small run as one chunk on the submission thread
 // instead of waking the arena's workers.
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <condition_variable>
@@ -16,7 +17,6 @@
 #include <mutex>
 #include <thread>
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -163,10 +163,14 @@ class CpuBackend final : public BackendImpl {
   static constexpr std::size_t inline_work = std::size_t{1} << 16;
   static constexpr std::size_t unknown_work = static_cast<std::size_t>(-1);
 
-  // Splits [0, rows) into one equal chunk per thread, run on the arena: body(first_row, end_row).
-  // Row kernels cost the same per row, so a static split balances them without any stealing
-  // bookkeeping. `work` (e.g. rows * width) lets small loops run inline, as body(0, rows). Call it
-  // from a task.
+  // Chunks per thread of a parallel_rows loop. One chunk per thread was measured to leave all of a
+  // loop to the first thread when the second joined late (93-99 % of a registration map pass under
+  // load): with four, a late thread still takes the chunks left when it arrives.
+  static constexpr int row_chunks_per_thread = 4;
+
+  // Splits [0, rows) into row_chunks_per_thread equal chunks per thread, run on the arena, each as
+  // body(first_row, end_row); a thread takes the next chunk when it is free. `work` (e.g.
+  // rows * width) lets small loops run inline, as body(0, rows). Call it from a task.
   template <typename Body>
   void parallel_rows(int rows, const Body& body, std::size_t work = unknown_work) const {
     if (rows <= 0) return;
@@ -177,14 +181,13 @@ class CpuBackend final : public BackendImpl {
     char fork = 0, join = 0;
     PARVIS_TSAN_RELEASE(&fork);
     arena_->execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<int>(0, rows),
-          [&](const tbb::blocked_range<int>& r) {
-            PARVIS_TSAN_ACQUIRE(&fork);
-            body(r.begin(), r.end());
-            PARVIS_TSAN_RELEASE(&join);
-          },
-          tbb::static_partitioner());
+      const int chunks = std::min(rows, threads_ * row_chunks_per_thread);
+      tbb::parallel_for(0, chunks, [&](int chunk) {
+        PARVIS_TSAN_ACQUIRE(&fork);
+        body(static_cast<int>(static_cast<long long>(rows) * chunk / chunks),
+             static_cast<int>(static_cast<long long>(rows) * (chunk + 1) / chunks));
+        PARVIS_TSAN_RELEASE(&join);
+      });
     });
     PARVIS_TSAN_ACQUIRE(&join);
   }
