@@ -1,13 +1,17 @@
 // registration/<variant>/512x424/<mode>: the Kinect v2 model on a box in front of a wall, colour
-// bgrx8 1920x1080. Modes: nofilter; filter (occlusion filter on, the default); fused (filter + the
-// LUT class mask in the same pass); separate (filter, then lut_segment on the registered colour as
-// a second launch). Variants: both backends; reference = a straightforward single-threaded loop
-// over the same formulas and tables that clears the full colour-sized z-buffer every frame, the
-// way libfreenect2's Registration::apply does; cpu_1thread = the CPU backend on one pool thread;
-// memcpy of the bytes the outputs hold.
+// bgrx8 1920x1080; generic_nofilter and generic_distorted_nofilter: the same frame through the
+// generic pinhole rig (the Kinect's depth camera, a 1920x1080 colour camera 52 mm beside it, without
+// and with lens distortion), whose map pass costs more per pixel (a division by depth, the rigid
+// transform, the distortion polynomial). Modes: nofilter; filter (occlusion filter on, the default); fused (filter +
+// the LUT class mask in the same pass); separate (filter, then lut_segment on the registered colour as a second
+// launch). Variants: both backends; reference = a straightforward single-threaded loop over the same formulas and
+// tables that clears the full colour-sized z-buffer every frame, the way libfreenect2's Registration::apply does;
+// cpu_1thread = the CPU backend on one pool thread; memcpy of the bytes the outputs hold.
 #include <algorithm>
 #include <iterator>
 #include <limits>
+#include <string>
+#include <utility>
 #include <random>
 #include <vector>
 
@@ -67,7 +71,23 @@ const parvis::Executor& one_thread_executor() {
   return ex;
 }
 
-void bench_backend(benchmark::State& state, const std::string& backend, Mode mode) {
+enum class Model { kinect, generic, generic_distorted };
+
+parvis::CameraModel camera(Model model) {
+  const parvis::KinectV2Params kinect = parvis::KinectV2Params::factory_default();
+  if (model == Model::kinect) return kinect;
+  parvis::GenericRgbdRig rig;
+  rig.depth = kinect.depth;
+  rig.colour = {cw, ch, 1081.37f, 1081.37f, 959.5f, 539.5f, 0, 0, 0, 0, 0};
+  if (model == Model::generic_distorted) {
+    rig.colour.k1 = 0.042f, rig.colour.k2 = -0.061f, rig.colour.k3 = 0.011f;
+    rig.colour.p1 = 0.0012f, rig.colour.p2 = -0.0007f;
+  }
+  rig.translation_mm = {-52.0f, 0.0f, 0.0f};
+  return rig;
+}
+
+void bench_backend(benchmark::State& state, const std::string& backend, Mode mode, Model model = Model::kinect) {
   const auto& ex = backend == "cpu_1thread" ? one_thread_executor() : parvis_bench::executor(backend);
   const auto depth_host = scene();
   const auto colour_host = colour_frame();
@@ -77,7 +97,7 @@ void bench_backend(benchmark::State& state, const std::string& backend, Mode mod
   const parvis::DeviceLut lut(ex, ball_lut());
   parvis::RegistrationOptions options;
   options.occlusion_filter = mode != Mode::nofilter;
-  parvis::RegistrationPlan reg(ex, parvis::CameraModel::kinect_v2_default(), options);
+  parvis::RegistrationPlan reg(ex, camera(model), options);
   const parvis::Image mask = ex.allocate(dw, dh, PixelFormat::u8);
   parvis_bench::run_kernel(state, ex, frame_bytes, [&] {
     if (mode == Mode::fused) {
@@ -167,6 +187,15 @@ const bool registered = [] {
     if (mode != Mode::separate)
       parvis_bench::add("registration/reference" + size + name(mode),
                         [mode](benchmark::State& s) { bench_reference(s, mode); });
+  }
+  for (const auto& [model, label] : {std::pair{Model::generic, "generic_nofilter"},
+                                     std::pair{Model::generic_distorted, "generic_distorted_nofilter"}}) {
+    std::vector<std::string> variants = parvis_bench::backends();
+    if (variants.front() == "cpu") variants.push_back("cpu_1thread");
+    for (const auto& backend : variants)
+      parvis_bench::add("registration/" + backend + size + label, [backend, model = model](benchmark::State& s) {
+        bench_backend(s, backend, Mode::nofilter, model);
+      });
   }
   parvis_bench::add_memcpy("registration/memcpy" + size + "outputs", frame_bytes);
   return true;
