@@ -178,10 +178,12 @@ class CpuBackend final : public BackendImpl {
       body(0, rows);
       return;
     }
+    // Set before the fork is released: the workers read it, and TSan sees oneTBB's hand-over only
+    // through the annotations.
+    const int chunks = std::min(rows, threads_ * row_chunks_per_thread);
     char fork = 0, join = 0;
     PARVIS_TSAN_RELEASE(&fork);
     arena_->execute([&] {
-      const int chunks = std::min(rows, threads_ * row_chunks_per_thread);
       tbb::parallel_for(0, chunks, [&](int chunk) {
         PARVIS_TSAN_ACQUIRE(&fork);
         body(static_cast<int>(static_cast<long long>(rows) * chunk / chunks),
