@@ -16,7 +16,7 @@ cd "$root"
 steps=("$@")
 ((${#steps[@]})) || steps=(asan tsan fuzz)
 jobs="${PARVIS_JOBS:-$(nproc)}"  # PARVIS_JOBS=1 on a shared machine
-# 10 s each keeps CI near its time budget with 17 harnesses; a fixed seed (below) makes the same
+# 10 s each keeps CI near its time budget with 18 harnesses; a fixed seed (below) makes the same
 # inputs run every time, and PARVIS_FUZZ_SECONDS=600 is the setting for fuzzing by hand.
 fuzz_seconds="${PARVIS_FUZZ_SECONDS:-10}"
 # A fixed seed makes CI's fuzzing repeatable: the same tree tries the same inputs in the same order,
