@@ -227,19 +227,11 @@ int main(int argc, char** argv) {
   Arguments args;
   parvis_cli::CommandLine cli = command_line(args);
   if (const auto exit_code = cli.parse(argc, argv)) return *exit_code;
-  try {
+  return parvis_cli::exit_code_of([&] {
     check_combination(args);
     if (!cli.given("--backend")) cli.note_default("--backend auto (an OpenCL GPU when there is one, else the CPU)");
     const parvis::Executor ex(args.backend);
     std::printf("backend: %s\n", ex.description().c_str());
     return args.image.empty() ? rgbd(ex, args, cli) : colour_only(ex, args, cli);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "error: out of memory\n");
-    return 1;
-  } catch (const std::exception& e) {
-    // parvis throws only parvis::Error; OpenCV's image codecs and the standard library throw
-    // their own (a PNG whose header declares 60000x60000 pixels, a full disk).
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

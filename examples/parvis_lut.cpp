@@ -265,19 +265,12 @@ int main(int argc, char** argv) {
     std::printf("%s", overview);
     return 0;
   }
-  try {
+  return parvis_cli::exit_code_of([&] {
     if (command == "build") return build(argc - 1, argv + 1);
     if (command == "info") return info(argc - 1, argv + 1);
     if (command == "render") return render(argc - 1, argv + 1);
     std::fprintf(stderr, "parvis_lut: unknown subcommand '%s' (build, info or render); see parvis_lut --help\n",
                  command.c_str());
     return 2;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "error: out of memory\n");
-    return 1;
-  } catch (const std::exception& e) {
-    // OpenCV's codecs throw their own exceptions (a PNG bomb, a full disk), parvis only parvis::Error.
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

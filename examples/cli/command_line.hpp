@@ -11,6 +11,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -140,5 +142,21 @@ class CommandLine {
   std::string program_, usage_, summary_;
   std::vector<Option> options_;
 };
+
+// Runs a tool's work and turns what it throws into the tools' convention: "error: <what>" on
+// stderr and exit code 1. parvis throws only parvis::Error; OpenCV's image codecs and the standard
+// library throw their own (a PNG whose header declares 60000x60000 pixels, a full disk, no memory).
+template <typename Work>
+int exit_code_of(const Work& work) {
+  try {
+    return work();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
 
 }  // namespace parvis_cli
