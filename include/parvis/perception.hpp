@@ -51,8 +51,9 @@ class Perception {
   // The result lives in the plan until the next process(); warm frames allocate nothing.
   const Detections& process(const Image& depth, const Image& colour);
   // The same from host memory. The CPU backend reads it in place (no copy; it is only read, and no
-  // work on it is left queued when this returns or throws); OpenCL copies it into device images the
-  // plan owns. The views are checked as Executor::wrap and upload check them.
+  // work on it is left queued when this returns or throws), and warm frames on the same buffers
+  // allocate nothing; OpenCL copies it into device images the plan owns. The views are checked as
+  // Executor::wrap and upload check them.
   const Detections& process(const ConstHostView& depth, const ConstHostView& colour);
 
   void set_pose(const Eigen::Isometry3f& robot_from_camera);
@@ -80,7 +81,10 @@ class Perception {
   RegistrationPlan registration_;
   BallDetector balls_;
   ObstacleDetector obstacles_;
+  // OpenCL: the device copies of host input. CPU: the wrapped host views, reused while the caller
+  // passes the same buffers (depth_wrapped_, colour_wrapped_ are the views they wrap).
   Image depth_upload_, colour_upload_;
+  ConstHostView depth_wrapped_, colour_wrapped_;
   Detections detections_;
 };
 

@@ -28,6 +28,22 @@ void fill_infinity(const HostView& view) {
   }
 }
 
+// Pass 1 with one model's projector: the AVX2 body where the CPU has it, else the scalar one.
+template <typename Depth, typename Projector, typename Projector8, int Channels, bool ColourNow>
+void map_rows_with(const Projector& project, const PinholeCamera& d, const ConstHostView& depth,
+                   const std::int32_t* sample, float z_min, float z_max, int cw, const ConstHostView& colour,
+                   const cpu::SegmentTable& lut, const cpu::RegistrationViews& out, int y0, int y1) {
+#if PARVIS_REGISTRATION_AVX2
+  if (cpu::cpu_has_avx2()) {
+    cpu::map_rows_avx2<Depth, Projector, Projector8, Channels, ColourNow>(depth, sample, project, d, z_min, z_max, cw,
+                                                                          colour, lut, out, y0, y1);
+    return;
+  }
+#endif
+  cpu::map_rows<Depth, Projector, Channels, ColourNow>(depth, sample, project, d, z_min, z_max, cw, colour, lut, out,
+                                                       y0, y1);
+}
+
 // Pass 1 for the model, depth type and channel count at hand.
 template <typename Depth, int Channels, bool ColourNow>
 void map_rows(const CameraModel& model, const ConstHostView& depth, const std::int32_t* sample, const float* map_x,
@@ -36,29 +52,15 @@ void map_rows(const CameraModel& model, const ConstHostView& depth, const std::i
   const int cw = model.colour_width();
   if (const auto* k = model.kinect_v2()) {
     const cpu::KinectProjector project{map_x, y_c, k->colour.shift_m, k->colour.fx, k->colour.cx + 0.5f, cw};
-#if PARVIS_REGISTRATION_AVX2
-    if (cpu::cpu_has_avx2()) {
-      cpu::map_rows_avx2<Depth, cpu::KinectProjector, cpu::KinectProjector8, Channels, ColourNow>(
-          depth, sample, project, k->depth, z_min, z_max, cw, colour, lut, out, y0, y1);
-      return;
-    }
-#endif
-    cpu::map_rows<Depth, cpu::KinectProjector, Channels, ColourNow>(depth, sample, project, k->depth, z_min, z_max, cw,
-                                                                    colour, lut, out, y0, y1);
+    map_rows_with<Depth, cpu::KinectProjector, cpu::KinectProjector8, Channels, ColourNow>(
+        project, k->depth, depth, sample, z_min, z_max, cw, colour, lut, out, y0, y1);
   } else {
     const auto* g = model.generic();
     cpu::GenericProjector project{g->depth, g->colour, {}, {}, g->depth_shift_mm};
     for (int i = 0; i < 9; ++i) project.r[i] = g->rotation[static_cast<std::size_t>(i)];
     for (int i = 0; i < 3; ++i) project.t[i] = g->translation_mm[static_cast<std::size_t>(i)];
-#if PARVIS_REGISTRATION_AVX2
-    if (cpu::cpu_has_avx2()) {
-      cpu::map_rows_avx2<Depth, cpu::GenericProjector, cpu::GenericProjector8, Channels, ColourNow>(
-          depth, sample, project, g->depth, z_min, z_max, cw, colour, lut, out, y0, y1);
-      return;
-    }
-#endif
-    cpu::map_rows<Depth, cpu::GenericProjector, Channels, ColourNow>(depth, sample, project, g->depth, z_min, z_max, cw,
-                                                                     colour, lut, out, y0, y1);
+    map_rows_with<Depth, cpu::GenericProjector, cpu::GenericProjector8, Channels, ColourNow>(
+        project, g->depth, depth, sample, z_min, z_max, cw, colour, lut, out, y0, y1);
   }
 }
 

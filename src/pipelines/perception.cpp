@@ -121,10 +121,18 @@ const Detections& Perception::process(const ConstHostView& depth, const ConstHos
     // The CPU backend reads host memory where it lies: copying the 7 MB of a Kinect frame cost more
     // than the registration's map pass. The kernels only read their inputs, so the const views are
     // wrapped as they are; nothing queued may still read them once this returns, normally or not.
-    const Image depth_image = executor_.wrap(
-        HostView{const_cast<std::uint8_t*>(depth.data), depth.width, depth.height, depth.stride, depth.format});
-    const Image colour_image = executor_.wrap(
-        HostView{const_cast<std::uint8_t*>(colour.data), colour.width, colour.height, colour.stride, colour.format});
+    // A capture loop hands the same buffers every frame: their wrapped images are kept and reused.
+    const auto wrapped = [this](const ConstHostView& view, ConstHostView& last, Image& image) -> const Image& {
+      if (image.empty() || view.data != last.data || view.width != last.width || view.height != last.height ||
+          view.stride != last.stride || view.format != last.format) {
+        image = executor_.wrap(
+            HostView{const_cast<std::uint8_t*>(view.data), view.width, view.height, view.stride, view.format});
+        last = view;
+      }
+      return image;
+    };
+    const Image& depth_image = wrapped(depth, depth_wrapped_, depth_upload_);
+    const Image& colour_image = wrapped(colour, colour_wrapped_, colour_upload_);
     try {
       const Detections& out = process(depth_image, colour_image);
       executor_.finish();

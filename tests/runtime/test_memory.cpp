@@ -297,6 +297,14 @@ TEST(MemoryPipeline, WarmPerceptionFrameAllocatesNothing) {
   std::printf("[ memory   ] Perception::process: %.2f operator new per frame\n", per_frame);
   EXPECT_EQ(per_frame, 0.0);
   EXPECT_EQ(balls, 2u);  // it really ran the pipeline
+  // From host buffers too: the CPU backend wraps the caller's buffers once and reuses the wrap.
+  const double per_host_frame = allocations_per_frame(
+      ex,
+      [&] { balls = perception.process(parvis::host_view(frame.depth), parvis::host_view(frame.colour)).balls.size(); },
+      50);
+  std::printf("[ memory   ] Perception::process from host buffers: %.2f operator new per frame\n", per_host_frame);
+  EXPECT_EQ(per_host_frame, 0.0);
+  EXPECT_EQ(balls, 2u);
 }
 
 }  // namespace

@@ -479,6 +479,10 @@ __attribute__((target("avx2"))) void map_rows_avx2(const ConstHostView& depth, c
     }
   }
 }
+#else
+// Named by the dispatch, never used where the build has no AVX2 pass.
+struct KinectProjector8;
+struct GenericProjector8;
 #endif
 
 // Calls visit(y, x, position) for every depth pixel whose colour row y_c lies in [lo, hi]; only
