@@ -10,7 +10,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "parvis/executor.hpp"
 #include "parvis/lut.hpp"
+#include "parvis/lut_segment.hpp"
 
 namespace parvis_lut {
 
@@ -29,22 +31,30 @@ struct Segmentation {
   std::int64_t several = 0;         // pixels of more than one class
 };
 
-// `image` in the table's channel order; `only` = -1 for every class, else the one class shown.
+// `image` in the table's channel order (8-bit, 3 channels); `only` = -1 for every class, else the
+// one class shown. The class masks are the library's own lut_segment on the CPU backend, so the
+// picture is what the pipelines see.
 inline Segmentation segment(const parvis::Lut& lut, const cv::Mat& image, int only) {
+  const parvis::Executor ex("cpu");
+  const parvis::DeviceLut table(ex, lut);
+  const parvis::PixelFormat format =
+      lut.order() == parvis::ChannelOrder::rgb ? parvis::PixelFormat::rgb8 : parvis::PixelFormat::bgr8;
+  const parvis::Image colour = ex.upload({image.data, image.cols, image.rows, image.step[0], format});
+  const parvis::Image mask = ex.allocate(image.cols, image.rows, parvis::PixelFormat::u8);
+  parvis::lut_segment(ex, colour, table, mask);
   Segmentation s;
   s.classes = cv::Mat(image.size(), CV_8UC1);
+  ex.download(mask, {s.classes.data, s.classes.cols, s.classes.rows, s.classes.step[0], parvis::PixelFormat::u8});
   s.count.assign(lut.class_names().size(), 0);
   const std::uint8_t keep = only < 0 ? 0xff : static_cast<std::uint8_t>(1u << only);
   for (int y = 0; y < image.rows; ++y) {
-    const auto* p = image.ptr<cv::Vec3b>(y);
-    auto* out = s.classes.ptr<std::uint8_t>(y);
+    auto* m = s.classes.ptr<std::uint8_t>(y);
     for (int x = 0; x < image.cols; ++x) {
-      const auto m = static_cast<std::uint8_t>(lut.classify(p[x][0], p[x][1], p[x][2]) & keep);
-      out[x] = m;
-      if (m == 0) ++s.none;
-      if (m & (m - 1)) ++s.several;
+      m[x] = static_cast<std::uint8_t>(m[x] & keep);
+      if (m[x] == 0) ++s.none;
+      if (m[x] & (m[x] - 1)) ++s.several;
       for (std::size_t k = 0; k < s.count.size(); ++k)
-        if (m & (1u << k)) ++s.count[k];
+        if (m[x] & (1u << k)) ++s.count[k];
     }
   }
   return s;
