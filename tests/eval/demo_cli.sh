@@ -68,6 +68,15 @@ if [ -n "$data" ]; then
   grep -q "floor is probably seen" "$out/stderr" && fail "a warning of a floor obstacle with a plausible pose"
   expect 0 "the floor is probably seen as an obstacle" "a wrong roll sign" -- \
     --out "$out" "${frame[@]}" --intrinsics "$k" --pose 0,0,1200,0,0.2,0.4
+  # Two cameras: colour intrinsics and the extrinsic in mm; a translation in metres is refused.
+  expect 0 "--colour-intrinsics: fx,fy,cx,cy for 730x530" "separate colour intrinsics and an extrinsic" -- \
+    --out "$out" "${frame[@]}" --intrinsics "$k" --colour-intrinsics 529.5,529.5,365,265 \
+    --extrinsic 1,0,0,0,1,0,0,0,1,-52,0,0 --pose 0,0,1200,0,0.2,0
+  expect 1 "metres where millimetres are expected" "an extrinsic translation in metres" -- \
+    --out "$out" "${frame[@]}" --intrinsics "$k" --colour-intrinsics 529.5,529.5,365,265 \
+    --extrinsic 1,0,0,0,1,0,0,0,1,-0.052,0,0 --pose 0,0,1200,0,0.2,0
+  expect 1 "go with --intrinsics, not with --camera" "an extrinsic with a camera folder" -- \
+    --out "$out" "${frame[@]}" --camera "$data/kinect2_calib/299150235147" --extrinsic 1,0,0,0,1,0,0,0,1,0,0,0
   # iai_kinect2 calibrations carry no size: the images give it.
   expect 0 "at the images' sizes, depth 730x530" "an iai_kinect2 folder" -- \
     --out "$out" "${frame[@]}" --camera "$data/kinect2_calib/299150235147" --pose 0,0,1200,0,0.2,0
